@@ -1325,31 +1325,38 @@ static void shaft_outputs(const cd_state *s, const cd_tables *t, int angles, int
 {
     const int nm = t->n_mass, nin = t->n_input, ih = t->n_cyl + 1;
     const cd_real *u = s->u;
+    const cd_real uh = u[ih]; /* (a local: the stores into out reload nothing) */
     cd_acc acc[CD_ROWS4(2 * CD_OUTPUT_MAX_MASS)];
+    uint32_t f = 0u;
     int i;
     matvec4(t->cas, s->x, angles ? 0 : nm / 4, speeds ? 2 * nm : nm, t->n_state, acc);
-    /* one accumulator: q_ca + q_state = q_ca_h + q_input (likewise cs) */
-    for (i = 0; angles && i < nm; ++i) {
-        cd_real v = cd_acc_to(cd_mac(acc[i], t->ca_h[i], u[ih]), CD_Q(t, q_ca) + CD_Q(t, q_state),
-                              CD_Q(t, q_angle), flags);
-        if (t->has_feedthrough != 0u) {
-            v = cd_add(v, cd_acc_to(dot(t->da + i * nin, u, nin), CD_Q(t, q_da) + CD_Q(t, q_input),
-                                    CD_Q(t, q_angle), flags), flags);
-        }
-        out->angle_rad[i] = v;
-    }
-    for (i = 0; speeds && i < nm; ++i) {
-        cd_real v = cd_acc_to(cd_mac(acc[nm + i], t->cs_h[i], u[ih]), CD_Q(t, q_cs) + CD_Q(t, q_state),
-                              CD_Q(t, q_speed), flags);
-        if (t->has_feedthrough != 0u) {
-            v = cd_add(v, cd_acc_to(dot(t->ds + i * nin, u, nin), CD_Q(t, q_ds) + CD_Q(t, q_input),
-                                    CD_Q(t, q_speed), flags), flags);
-        }
-        out->speed_rad_per_s[i] = v;
-    }
+    /* one accumulator: q_ca + q_state = q_ca_h + q_input (likewise cs);
+     * the feedthrough, where there is one, added after (the same sums) */
     if (angles != 0) {
-        out->ring_angle_rad = cd_sub(out->angle_rad[t->housing_mass], s->rel_angle, flags);
+        const cd_real *restrict ca_h = t->ca_h;
+        cd_real *restrict angle = out->angle_rad;
+        for (i = 0; i < nm; ++i) {
+            angle[i] = cd_acc_to(cd_mac(acc[i], ca_h[i], uh), CD_Q(t, q_ca) + CD_Q(t, q_state), CD_Q(t, q_angle), &f);
+        }
+        for (i = 0; t->has_feedthrough != 0u && i < nm; ++i) {
+            angle[i] = cd_add(angle[i], cd_acc_to(dot(t->da + i * nin, u, nin), CD_Q(t, q_da) + CD_Q(t, q_input),
+                                                  CD_Q(t, q_angle), &f), &f);
+        }
+        out->ring_angle_rad = cd_sub(angle[t->housing_mass], s->rel_angle, &f);
     }
+    if (speeds != 0) {
+        const cd_real *restrict cs_h = t->cs_h;
+        cd_real *restrict speed = out->speed_rad_per_s;
+        for (i = 0; i < nm; ++i) {
+            speed[i] = cd_acc_to(cd_mac(acc[nm + i], cs_h[i], uh), CD_Q(t, q_cs) + CD_Q(t, q_state), CD_Q(t, q_speed),
+                                 &f);
+        }
+        for (i = 0; t->has_feedthrough != 0u && i < nm; ++i) {
+            speed[i] = cd_add(speed[i], cd_acc_to(dot(t->ds + i * nin, u, nin), CD_Q(t, q_ds) + CD_Q(t, q_input),
+                                                  CD_Q(t, q_speed), &f), &f);
+        }
+    }
+    *flags |= f;
 }
 
 /* The misfiring cylinders' share of every section's mean torque (the
@@ -1379,53 +1386,85 @@ static void misfire_means(const cd_state *s, const cd_tables *t, uint32_t misfir
     }
 }
 
+/* |v| for the over-stress criterion: float and double the FPU's absolute
+ * value (one instruction; cd_abs's differs only for -0 and a NaN, which
+ * compare alike below), fixed cd_abs */
+static inline cd_real alt_abs(cd_real v, uint32_t *held)
+{
+#if CD_NUM == CD_NUM_FLOAT
+    (void)held;
+    return __builtin_fabsf(v);
+#elif CD_NUM == CD_NUM_DOUBLE
+    (void)held;
+    return __builtin_fabs(v);
+#else
+    return cd_abs(v, held);
+#endif
+}
+
 /* Section torques k (th_a - th_b) and stresses from the angles in out, and
  * the over-stress warning: the alternating nominal stress |T - T_mean|
  * 16 / (pi d^3) of any section above stress_limit_pa (the alternating
  * allowable).  T_mean is the section's static torque under the cylinders'
- * cycle means of the last step (cd_schema.h: mean_gain_sum x the firing
- * mean, plus the misfiring cylinders' share, misfire_means, when misfire
- * is set: a constant at each call, so that the path where every cylinder
- * fires costs nothing for it).  The criterion's values are not outputs: a
+ * cycle means of the last step (cd_schema.h): mean_gain_sum x the firing
+ * mean, plus the misfiring cylinders' share.  misfire (a constant at each
+ * call, so that each case costs only its own instructions): 0 none; 1 one
+ * cylinder, its share mean_gain[i][c] (m_misfired - m_fired) here, gain
+ * pointing at mean_gain[0][c]; 2 several, their shares from misfire_means
+ * in out->stress_pa.  The criterion's values are not outputs: a
  * saturation in them (only far above the limit, which the stresses'
  * format holds) leaves the comparison right and is not flagged. */
 static inline void section_loop(const cd_state *s, const cd_tables *t, cd_output *out, int misfire,
-                                uint32_t *flags)
+                                const cd_real *gain, uint32_t *flags)
 {
     const cd_real fired = s->cyl_mean[1];
-    uint32_t held = 0u;
-    cd_real alt_max = 0;
+    const int nc = t->n_cyl;
+    uint32_t held = 0u, f = 0u;
+    cd_real alt_max = 0, miss = 0;
     int i;
+    if (misfire == 1) {
+        miss = cd_sub(s->cyl_mean[0], fired, &held);
+    }
     for (i = 0; i < t->n_section; ++i) {
-        cd_real twist = cd_sub(out->angle_rad[t->section_mass_a[i]], out->angle_rad[t->section_mass_b[i]], flags);
-        cd_real torque = cd_mul(t->section_k[i], CD_Q(t, q_k), twist, CD_Q(t, q_angle), CD_Q(t, q_torque), flags);
+        cd_real twist = cd_sub(out->angle_rad[t->section_mass_a[i]], out->angle_rad[t->section_mass_b[i]], &f);
+        cd_real torque = cd_mul(t->section_k[i], CD_Q(t, q_k), twist, CD_Q(t, q_angle), CD_Q(t, q_torque), &f);
         cd_real mean = cd_acc_to(cd_mac(cd_acc_zero(), t->mean_gain_sum[i], fired),
                                  CD_Q(t, q_mean_gain) + CD_Q(t, q_input), CD_Q(t, q_torque), &held);
         cd_real alt;
-        if (misfire != 0) {
+        if (misfire == 1) {
+            /* (misfire_means's sum of one term: 0 + x = x) */
+            mean = cd_add(mean, cd_mul(gain[i * nc], CD_Q(t, q_mean_gain), miss, CD_Q(t, q_input), CD_Q(t, q_torque),
+                                       &held), &held);
+        } else if (misfire == 2) {
             mean = cd_add(mean, out->stress_pa[i], &held);
         }
-        alt = cd_mul(cd_abs(cd_sub(torque, mean, &held), &held), CD_Q(t, q_torque), t->nominal_stress_per_torque[i],
+        alt = cd_mul(alt_abs(cd_sub(torque, mean, &held), &held), CD_Q(t, q_torque), t->nominal_stress_per_torque[i],
                      CD_Q(t, q_stress_per_torque), CD_Q(t, q_stress), &held);
         out->torque_nm[i] = torque;
         out->stress_pa[i] = cd_mul(torque, CD_Q(t, q_torque), t->stress_per_torque[i], CD_Q(t, q_stress_per_torque),
-                                   CD_Q(t, q_stress), flags);
+                                   CD_Q(t, q_stress), &f);
         alt_max = max_r(alt_max, alt);
     }
     (void)held;
     /* a select, not a branch: the same instructions either way */
-    *flags |= alt_max > t->stress_limit_pa ? CD_FLAG_OVER_STRESS : 0u;
+    *flags |= f | (alt_max > t->stress_limit_pa ? CD_FLAG_OVER_STRESS : 0u);
 }
 
 static void section_outputs(const cd_state *s, const cd_tables *t, cd_output *out, uint32_t *flags)
 {
     const uint32_t misfiring = ~s->mean_fire_mask & ((1u << t->n_cyl) - 1u); /* n_cyl <= 16 */
-    if (misfiring != 0u) {
+    if (misfiring == 0u) {
+        section_loop(s, t, out, 0, t->mean_gain, flags);
+    } else if ((misfiring & (misfiring - 1u)) == 0u) { /* one cylinder */
+        int c = 0;
+        while ((misfiring >> c) != 1u) {
+            ++c;
+        }
+        section_loop(s, t, out, 1, t->mean_gain + c, flags);
+    } else {
         uint32_t held = 0u;
         misfire_means(s, t, misfiring, out, &held);
-        section_loop(s, t, out, 1, flags);
-    } else {
-        section_loop(s, t, out, 0, flags);
+        section_loop(s, t, out, 2, t->mean_gain, flags);
     }
 }
 
