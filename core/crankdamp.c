@@ -121,13 +121,27 @@ static cd_real clamp_flag(cd_real v, cd_real lo, cd_real hi, uint32_t flag,
     return v;
 }
 
+/* a b as the first term of a sum: the fixed build's exact product in the
+ * accumulator (cd_mac onto zero); float and double the rounded product,
+ * which is cd_mac onto +0 but for the sign of an exact zero, and one
+ * instruction less (no accumulator to clear).  Every sum of the grouped
+ * matrices starts so, in the C loops and in the port's kernels alike. */
+static inline cd_acc prod_acc(cd_real a, cd_real b)
+{
+#if CD_NUM == CD_NUM_FIXED
+    return cd_mac(cd_acc_zero(), a, b);
+#else
+    return a * b;
+#endif
+}
+
 /* sum_c m(r, c) v[c] for one row r of a grouped matrix */
 static cd_acc row_dot(const cd_real *restrict m, int r, const cd_real *restrict v, int cols)
 {
     const cd_real *p = m + CD_GROUP4(r, 0, cols);
-    cd_acc acc = cd_acc_zero();
+    cd_acc acc = cols > 0 ? prod_acc(p[0], v[0]) : cd_acc_zero();
     int c;
-    for (c = 0; c < cols; ++c) {
+    for (c = 1; c < cols; ++c) {
         acc = cd_mac(acc, p[4 * c], v[c]);
     }
     return acc;
@@ -191,7 +205,17 @@ static void matvec4(const cd_real *restrict m, const cd_real *restrict v, int gr
 #else
     for (; r + 4 <= rows; r += 4) {
         cd_acc a0 = cd_acc_zero(), a1 = cd_acc_zero(), a2 = cd_acc_zero(), a3 = cd_acc_zero();
-        for (c = 0; c + 2 <= cols; c += 2) {
+        c = 0;
+        if (cols > 0) { /* the first column: products (prod_acc) */
+            const cd_real v0 = v[0];
+            a0 = prod_acc(m[0], v0);
+            a1 = prod_acc(m[1], v0);
+            a2 = prod_acc(m[2], v0);
+            a3 = prod_acc(m[3], v0);
+            m += 4;
+            c = 1;
+        }
+        for (; c + 2 <= cols; c += 2) {
             const cd_oct o = *(const cd_oct *)(const void *)m;
             const cd_real v0 = v[c], v1 = v[c + 1];
             a0 = cd_mac(a0, o.k[0], v0);
@@ -1001,16 +1025,12 @@ typedef struct {
     cd_acc friction_acc;
 } gas_op;
 
-/* blend's a w0 + b w1 with the first term a product, not a multiply-add
- * onto a cleared accumulator: the same value (float and double: but for
- * the sign of an exact zero), one instruction less in the float build */
+/* blend's a w0 + b w1 with the first term a product (prod_acc): the same
+ * value but for the sign of an exact zero, one instruction less in the
+ * float build */
 static inline cd_acc blend_product(cd_real a, cd_real b, weights w)
 {
-#if CD_NUM == CD_NUM_FIXED
-    return blend(a, b, w);
-#else
-    return cd_mac(a * w.w0, b, w.w1);
-#endif
+    return cd_mac(prod_acc(a, w.w0), b, w.w1);
 }
 
 /* Every cylinder's gas and reciprocating torque less the friction into u;

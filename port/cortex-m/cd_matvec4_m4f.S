@@ -7,8 +7,9 @@
  * rows of a matrix in the grouped layout of core/cd_tables.h (CD_GROUP4).
  * It is the loop of matvec4() in core/crankdamp.c, written so that four
  * columns of a group (sixteen coefficients) come in with one block load: each
- * row is summed in column order with one fused multiply-add per term (vfma,
- * a single IEEE rounding), exactly as the C loop with -DCD_FMA, so the
+ * row is summed in column order, the first column's product (vmul) and then
+ * one fused multiply-add per term (vfma, a single IEEE rounding), exactly as
+ * the C loop with -DCD_FMA, so the
  * results are bit-identical to it (make qemu-check compares every record
  * against the host build of that C loop).  The core uses it when built with
  * -DCD_MATVEC4_GROUPS=cd_matvec4_groups_f32 -DCD_FMA -DCD_NUM=CD_NUM_FLOAT.
@@ -22,18 +23,61 @@
     .thumb
     .text
 
-/* The four sums s16-s19 of one group's columns, each in column order with
- * one fused multiply-add per term: m points at the group's coefficients
- * (advanced past them), v at the vector, cols holds the columns, zero a
- * core register holding 0; cur and cnt are scratch.  Four columns at a
- * time (s0-s15, s24-s27), then two, then one. */
+/* The four sums s16-s19 of one group's columns, each in column order: the
+ * first column's products (vmul: the C loop's prod_acc, no accumulator to
+ * clear), then one fused multiply-add per term; m points at the group's
+ * coefficients (advanced past them), v at the vector, cols holds the
+ * columns, zero a core register holding 0 (no columns: +0.0 as in C); cur
+ * and cnt are scratch.  Four columns at a time (s0-s15, s24-s27), then
+ * two, then one; fewer than four columns one by one. */
 .macro FCOLUMNS m, v, cols, cur, cnt, zero, n
-    vmov    s16, \zero              @ +0.0 as in the C loop
+    mov     \cur, \v
+    lsrs    \cnt, \cols, #2         @ column quads
+    bne     .Lfbig\n
+                                    @ 0 .. 3 columns
+    vmov    s16, \zero              @ +0.0: no columns
     vmov    s17, \zero
     vmov    s18, \zero
     vmov    s19, \zero
-    mov     \cur, \v
-    lsrs    \cnt, \cols, #2         @ column quads
+    subs    \cnt, \cols, #1
+    blt     .Lfdone\n
+    vldmia  \m!, {s0-s3}            @ column 0
+    vldmia  \cur!, {s24}
+    vmul.f32 s16, s0, s24
+    vmul.f32 s17, s1, s24
+    vmul.f32 s18, s2, s24
+    vmul.f32 s19, s3, s24
+    beq     .Lfdone\n               @ (the flags of subs: one column)
+.Lfone\n:
+    vldmia  \m!, {s0-s3}            @ column c
+    vldmia  \cur!, {s24}
+    vfma.f32 s16, s0, s24
+    vfma.f32 s17, s1, s24
+    vfma.f32 s18, s2, s24
+    vfma.f32 s19, s3, s24
+    subs    \cnt, \cnt, #1
+    bne     .Lfone\n
+    b       .Lfdone\n
+.Lfbig\n:
+    vldmia  \m!, {s0-s15}           @ columns 0 .. 3 of the group
+    vldmia  \cur!, {s24-s27}        @ v[0] .. v[3]
+    vmul.f32 s16, s0, s24
+    vmul.f32 s17, s1, s24
+    vmul.f32 s18, s2, s24
+    vmul.f32 s19, s3, s24
+    vfma.f32 s16, s4, s25
+    vfma.f32 s17, s5, s25
+    vfma.f32 s18, s6, s25
+    vfma.f32 s19, s7, s25
+    vfma.f32 s16, s8, s26
+    vfma.f32 s17, s9, s26
+    vfma.f32 s18, s10, s26
+    vfma.f32 s19, s11, s26
+    vfma.f32 s16, s12, s27
+    vfma.f32 s17, s13, s27
+    vfma.f32 s18, s14, s27
+    vfma.f32 s19, s15, s27
+    subs    \cnt, \cnt, #1
     beq     .Lfrest\n
 .Lfquad\n:
     vldmia  \m!, {s0-s15}           @ columns c .. c + 3 of the group
@@ -108,7 +152,8 @@ cd_matvec4_groups_f32:
  * each holding two 2x2 blocks (rows 4g, 4g + 1: block 2g; 4g + 2, 4g + 3:
  * block 2g + 1), as the C code of modal_update() in core/crankdamp.c
  * with -DCD_FMA computes it: per row the held inputs' sum
- * a = sum over c of bd(r, c) u[c] (column order, from +0), then the
+ * a = sum over c of bd(r, c) u[c] (column order, from the first column's
+ * product), then the
  * rotation x1' = fma(q, x2, fma(p, x1, a1)), x2' = fma(-q, x1, fma(p, x2,
  * a2)) (vfms: the product's negation is exact, so it is the same single
  * rounding), stored into x; and the housing's output row over the new
