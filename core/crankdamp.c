@@ -139,7 +139,7 @@ static inline cd_acc prod_acc(cd_real a, cd_real b)
 static cd_acc row_dot(const cd_real *restrict m, int r, const cd_real *restrict v, int cols)
 {
     const cd_real *p = m + CD_GROUP4(r, 0, cols);
-    cd_acc acc = cols > 0 ? prod_acc(p[0], v[0]) : cd_acc_zero();
+    cd_acc acc = (cols > 0) ? prod_acc(p[0], v[0]) : cd_acc_zero();
     int c;
     for (c = 1; c < cols; ++c) {
         acc = cd_mac(acc, p[4 * c], v[c]);
@@ -212,11 +212,10 @@ static void matvec4(const cd_real *restrict m, const cd_real *restrict v, int gr
             a1 = prod_acc(m[1], v0);
             a2 = prod_acc(m[2], v0);
             a3 = prod_acc(m[3], v0);
-            m += 4;
             c = 1;
         }
         for (; c + 2 <= cols; c += 2) {
-            const cd_oct o = *(const cd_oct *)(const void *)m;
+            const cd_oct o = *(const cd_oct *)(const void *)&m[4 * c];
             const cd_real v0 = v[c], v1 = v[c + 1];
             a0 = cd_mac(a0, o.k[0], v0);
             a1 = cd_mac(a1, o.k[1], v0);
@@ -226,16 +225,15 @@ static void matvec4(const cd_real *restrict m, const cd_real *restrict v, int gr
             a1 = cd_mac(a1, o.k[5], v1);
             a2 = cd_mac(a2, o.k[6], v1);
             a3 = cd_mac(a3, o.k[7], v1);
-            m += 8;
         }
         if (c < cols) { /* an odd last column */
             const cd_real vc = v[c];
-            a0 = cd_mac(a0, m[0], vc);
-            a1 = cd_mac(a1, m[1], vc);
-            a2 = cd_mac(a2, m[2], vc);
-            a3 = cd_mac(a3, m[3], vc);
-            m += 4;
+            a0 = cd_mac(a0, m[4 * c], vc);
+            a1 = cd_mac(a1, m[(4 * c) + 1], vc);
+            a2 = cd_mac(a2, m[(4 * c) + 2], vc);
+            a3 = cd_mac(a3, m[(4 * c) + 3], vc);
         }
+        m += 4 * cols;
         y[r] = a0;
         y[r + 1] = a1;
         y[r + 2] = a2;
@@ -1039,7 +1037,7 @@ static inline cd_acc blend_product(cd_real a, cd_real b, weights w)
  * which it is always inlined: gcc would otherwise keep one copy that
  * tests cross per point.  The operating point and the tables are read
  * into locals and the flags gathered in one, so that the stores into u
- * (restrict) make the loop reload none of them. */
+ * make the loop reload none of them. */
 #if defined(__GNUC__) && CD_NUM == CD_NUM_FIXED
 #define CD_INLINE_ALWAYS __attribute__((always_inline))
 #define CD_CYL_CASE __attribute__((noinline))
@@ -1051,11 +1049,11 @@ static inline cd_acc blend_product(cd_real a, cd_real b, weights w)
 #define CD_CYL_CASE inline
 #endif
 CD_INLINE_ALWAYS static inline cd_real cylinder_torques(const cd_tables *t, uint32_t fire_mask, const gas_op *op,
-                                                        uint32_t mid, cd_real rpm2, int cross, cd_real *restrict u,
+                                                        uint32_t mid, cd_real rpm2, int cross, cd_real *u,
                                                         uint32_t *fx)
 {
-    const cd_real *restrict shape_tab = t->inertia_shape;
-    const uint32_t *restrict phase = t->cyl_phase;
+    const cd_real *shape_tab = t->inertia_shape;
+    const uint32_t *phase = t->cyl_phase;
     const cd_real g = op->g;
     const cd_acc friction = op->friction_acc;
     const int n = t->n_cyl;
@@ -1068,7 +1066,8 @@ CD_INLINE_ALWAYS static inline cd_real cylinder_torques(const cd_tables *t, uint
         const uint32_t k1 = (k + 1u) & (CD_ANGLE_POINTS - 1u);
         const weights aw = angle_weights(th & CD_ANGLE_MASK);
         const gas_kind *kind = &op->kind[(fire_mask >> cyl) & 1u];
-        const cd_real h = kind->h, gh = kind->gh;
+        const cd_real h = kind->h;
+        const cd_real gh = kind->gh;
         const cd_real gas0 = gas_point(t, k, g, h, gh, cross, &f);
         const cd_real gas1 = gas_point(t, k1, g, h, gh, cross, &f);
         const cd_real gas = cd_acc_to(cd_mac(cd_mac(friction, gas0, aw.w0), gas1, aw.w1),
@@ -1087,12 +1086,12 @@ CD_INLINE_ALWAYS static inline cd_real cylinder_torques(const cd_tables *t, uint
  * float builds; out of line in the fixed one, whose step has no registers
  * to spare: 52 instructions a step more inlined, make target-report) */
 static CD_CYL_CASE cd_real cylinders_plain(const cd_tables *t, uint32_t fire_mask, const gas_op *op, uint32_t mid,
-                                           cd_real rpm2, cd_real *restrict u, uint32_t *fx)
+                                           cd_real rpm2, cd_real *u, uint32_t *fx)
 {
     return cylinder_torques(t, fire_mask, op, mid, rpm2, 0, u, fx);
 }
 static CD_CYL_CASE cd_real cylinders_cross(const cd_tables *t, uint32_t fire_mask, const gas_op *op, uint32_t mid,
-                                           cd_real rpm2, cd_real *restrict u, uint32_t *fx)
+                                           cd_real rpm2, cd_real *u, uint32_t *fx)
 {
     return cylinder_torques(t, fire_mask, op, mid, rpm2, 1, u, fx);
 }
@@ -1345,7 +1344,7 @@ static void shaft_outputs(const cd_state *s, const cd_tables *t, int angles, int
 {
     const int nm = t->n_mass, nin = t->n_input, ih = t->n_cyl + 1;
     const cd_real *u = s->u;
-    const cd_real uh = u[ih]; /* (a local: the stores into out reload nothing) */
+    const cd_real uh = u[ih]; /* a local: the stores into out make no reload */
     cd_acc acc[CD_ROWS4(2 * CD_OUTPUT_MAX_MASS)];
     uint32_t f = 0u;
     int i;
@@ -1353,8 +1352,8 @@ static void shaft_outputs(const cd_state *s, const cd_tables *t, int angles, int
     /* one accumulator: q_ca + q_state = q_ca_h + q_input (likewise cs);
      * the feedthrough, where there is one, added after (the same sums) */
     if (angles != 0) {
-        const cd_real *restrict ca_h = t->ca_h;
-        cd_real *restrict angle = out->angle_rad;
+        const cd_real *ca_h = t->ca_h;
+        cd_real *angle = out->angle_rad;
         for (i = 0; i < nm; ++i) {
             angle[i] = cd_acc_to(cd_mac(acc[i], ca_h[i], uh), CD_Q(t, q_ca) + CD_Q(t, q_state), CD_Q(t, q_angle), &f);
         }
@@ -1365,8 +1364,8 @@ static void shaft_outputs(const cd_state *s, const cd_tables *t, int angles, int
         out->ring_angle_rad = cd_sub(angle[t->housing_mass], s->rel_angle, &f);
     }
     if (speeds != 0) {
-        const cd_real *restrict cs_h = t->cs_h;
-        cd_real *restrict speed = out->speed_rad_per_s;
+        const cd_real *cs_h = t->cs_h;
+        cd_real *speed = out->speed_rad_per_s;
         for (i = 0; i < nm; ++i) {
             speed[i] = cd_acc_to(cd_mac(acc[nm + i], cs_h[i], uh), CD_Q(t, q_cs) + CD_Q(t, q_state), CD_Q(t, q_speed),
                                  &f);
@@ -1439,8 +1438,10 @@ static inline void section_loop(const cd_state *s, const cd_tables *t, cd_output
 {
     const cd_real fired = s->cyl_mean[1];
     const int nc = t->n_cyl;
-    uint32_t held = 0u, f = 0u;
-    cd_real alt_max = 0, miss = 0;
+    uint32_t held = 0u;
+    uint32_t f = 0u;
+    cd_real alt_max = 0;
+    cd_real miss = fired;
     int i;
     if (misfire == 1) {
         miss = cd_sub(s->cyl_mean[0], fired, &held);
@@ -1457,6 +1458,8 @@ static inline void section_loop(const cd_state *s, const cd_tables *t, cd_output
                                        &held), &held);
         } else if (misfire == 2) {
             mean = cd_add(mean, out->stress_pa[i], &held);
+        } else {
+            /* every cylinder fires: the firing mean's share alone */
         }
         alt = cd_mul(alt_abs(cd_sub(torque, mean, &held), &held), CD_Q(t, q_torque), t->nominal_stress_per_torque[i],
                      CD_Q(t, q_stress_per_torque), CD_Q(t, q_stress), &held);
@@ -1476,11 +1479,13 @@ static void section_outputs(const cd_state *s, const cd_tables *t, cd_output *ou
     if (misfiring == 0u) {
         section_loop(s, t, out, 0, t->mean_gain, flags);
     } else if ((misfiring & (misfiring - 1u)) == 0u) { /* one cylinder */
+        uint32_t m = misfiring;
         int c = 0;
-        while ((misfiring >> c) != 1u) {
+        while (m != 1u) {
+            m >>= 1;
             ++c;
         }
-        section_loop(s, t, out, 1, t->mean_gain + c, flags);
+        section_loop(s, t, out, 1, &t->mean_gain[c], flags);
     } else {
         uint32_t held = 0u;
         misfire_means(s, t, misfiring, out, &held);
