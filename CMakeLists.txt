@@ -70,13 +70,14 @@ foreach(_cd_type f64:DOUBLE f32:FLOAT q31:FIXED)
 endforeach()
 
 if(CRANKDAMP_KERNEL STREQUAL "m4f")
-  # the kernel's defines select cd_matvec4_groups_f32 and cd_blocks2_f32 in
-  # the core; CD_FMA is PUBLIC: the caller's float code computes like the core
+  # the kernel's defines select cd_matvec4_groups_f32, cd_blocks2_f32 and
+  # cd_matvec_row_f32 in the core; CD_FMA is PUBLIC: the caller's float code
+  # computes like the core
   enable_language(ASM)
   target_sources(crankdamp_core_f32 PRIVATE port/cortex-m/cd_matvec4_m4f.S)
   target_compile_definitions(crankdamp_core_f32
     PUBLIC CD_FMA
-    PRIVATE CD_MATVEC4_GROUPS=cd_matvec4_groups_f32 CD_BLOCKS2=cd_blocks2_f32)
+    PRIVATE CD_MATVEC4_GROUPS=cd_matvec4_groups_f32 CD_BLOCKS2=cd_blocks2_f32 CD_MATVEC_ROW=cd_matvec_row_f32)
 elseif(NOT CRANKDAMP_KERNEL STREQUAL "")
   message(FATAL_ERROR "crankdamp: CRANKDAMP_KERNEL='${CRANKDAMP_KERNEL}' is not one of '' or m4f")
 endif()

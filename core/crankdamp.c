@@ -168,6 +168,16 @@ typedef struct {
 #endif
 void CD_MATVEC4_GROUPS(const cd_real *m, const cd_real *v, int groups, int cols, cd_acc *y);
 #endif
+#if defined(CD_MATVEC_ROW)
+/* -DCD_MATVEC_ROW=name (with CD_MATVEC4_GROUPS, float): the port's kernel
+ * for one row of a grouped matrix (m: its first coefficient, a stride of
+ * four), each as a row of the group kernel; matvec4 runs a last group of
+ * a single row with it (port/cortex-m/cd_matvec4_m4f.S) */
+#if CD_NUM != CD_NUM_FLOAT || !defined(CD_FMA) || !defined(CD_MATVEC4_GROUPS)
+#error "CD_MATVEC_ROW: a float kernel beside CD_MATVEC4_GROUPS, with CD_FMA"
+#endif
+cd_acc CD_MATVEC_ROW(const cd_real *m, const cd_real *v, int cols);
+#endif
 #if defined(CD_BLOCKS2)
 /* -DCD_BLOCKS2=name: the port's kernel for the modal update of the first
  * `groups` groups of four rows that hold two 2x2 blocks each (the loops of
@@ -188,8 +198,15 @@ uint32_t CD_BLOCKS2(const cd_real *bd, const cd_real *u, int cols, int groups, c
 #endif
 #endif
 
-static void matvec4(const cd_real *restrict m, const cd_real *restrict v, int group0, int rows, int cols,
-                    cd_acc *restrict y)
+#if defined(CD_MATVEC_ROW) && defined(__GNUC__)
+/* (inlined at each caller, as gcc does without the row kernel's branch:
+ * out of line, the step costs 12 instructions more) */
+#define CD_MATVEC4_ATTR __attribute__((always_inline)) inline
+#else
+#define CD_MATVEC4_ATTR
+#endif
+static CD_MATVEC4_ATTR void matvec4(const cd_real *restrict m, const cd_real *restrict v, int group0, int rows,
+                                    int cols, cd_acc *restrict y)
 {
     const cd_real *m0 = m;
     int r = 4 * group0, c;
@@ -198,6 +215,14 @@ static void matvec4(const cd_real *restrict m, const cd_real *restrict v, int gr
     /* the kernel runs the padding rows of a last partial group too (zeros,
      * results unused): cheaper than those rows one by one */
     c = CD_ROWS4(rows - r) / 4;
+#if defined(CD_MATVEC_ROW)
+    /* a last group of one row: that row alone (the port's row kernel; it
+     * is the first row of group c - 1 from m) */
+    if (((rows - r) & 3) == 1) {
+        --c;
+        y[rows - 1] = CD_MATVEC_ROW(&m[4 * c * cols], v, cols);
+    }
+#endif
     if (c > 0) {
         CD_MATVEC4_GROUPS(m, v, c, cols, y + r);
     }

@@ -206,3 +206,56 @@ cd_blocks2_f32:
     vpop    {s16-s27}
     pop     {r4-r10, pc}
     .size cd_blocks2_f32, . - cd_blocks2_f32
+
+/*   float cd_matvec_row_f32(const float *m, const float *v, int cols);
+ *
+ * One row of a grouped matrix: sum over c of m[4 c] v[c] (m: the row's
+ * first coefficient, a stride of four), in column order from the first
+ * column's product, then one fused multiply-add per term: each row of
+ * cd_matvec4_groups_f32, bit for bit.  matvec4() in core/crankdamp.c takes
+ * it (-DCD_MATVEC_ROW=cd_matvec_row_f32) for a last group of a single row,
+ * which the group kernel would run with three rows of padding: the modal
+ * update's one real eigenvalue and the ninth of nine fatigue rows. */
+    .align 2
+    .global cd_matvec_row_f32
+    .type cd_matvec_row_f32, %function
+    .thumb_func
+cd_matvec_row_f32:
+    subs    r3, r2, #1              @ the columns after the first
+    blt     .Lrzero
+    vldr    s1, [r0]
+    vldmia  r1!, {s5}
+    vmul.f32 s0, s1, s5             @ the first column: a product
+    adds    r0, r0, #16
+    lsrs    r12, r3, #2             @ quads of the rest
+    beq     .Lrrest
+.Lrquad:
+    vldr    s1, [r0]
+    vldr    s2, [r0, #16]
+    vldr    s3, [r0, #32]
+    vldr    s4, [r0, #48]
+    vldmia  r1!, {s5-s8}
+    vfma.f32 s0, s1, s5
+    vfma.f32 s0, s2, s6
+    vfma.f32 s0, s3, s7
+    vfma.f32 s0, s4, s8
+    adds    r0, r0, #64
+    subs    r12, r12, #1
+    bne     .Lrquad
+.Lrrest:
+    ands    r3, r3, #3
+    beq     .Lrdone
+.Lrone:
+    vldr    s1, [r0]
+    vldmia  r1!, {s5}
+    vfma.f32 s0, s1, s5
+    adds    r0, r0, #16
+    subs    r3, r3, #1
+    bne     .Lrone
+.Lrdone:
+    bx      lr
+.Lrzero:
+    movs    r3, #0                  @ no columns: +0.0 as in C
+    vmov    s0, r3
+    bx      lr
+    .size cd_matvec_row_f32, . - cd_matvec_row_f32

@@ -105,7 +105,7 @@ CM_UC = $(shell echo '$(1)' | tr a-z A-Z)
 CM_CPU_m4f := $(CM_an386_float_CPU)
 CM_CPU_m3 := $(CM_an385_fixed_CPU)
 CM_CPU_m0 := $(CM_microbit_fixed_CPU)
-CM_KDEF_m4f := -DCD_MATVEC4_GROUPS=cd_matvec4_groups_f32 -DCD_BLOCKS2=cd_blocks2_f32
+CM_KDEF_m4f := -DCD_MATVEC4_GROUPS=cd_matvec4_groups_f32 -DCD_BLOCKS2=cd_blocks2_f32 -DCD_MATVEC_ROW=cd_matvec_row_f32
 CM_KDEF_m3 := -DCD_MATVEC4_GROUPS=cd_matvec4_groups_q31 -DCD_BLOCKS2=cd_blocks2_q31
 CM_KDEF_m0 :=
 CM_KSRC_m4f := $(CM_DIR)/cd_matvec4_m4f.S

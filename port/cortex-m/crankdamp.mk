@@ -48,7 +48,8 @@ CRANKDAMP_INC := $(CRANKDAMP_ROOT)/core $(CRANKDAMP_TABLES)
 CRANKDAMP_DEFS := -DCD_NUM=CD_NUM_$(CRANKDAMP_NUM)
 ifeq ($(CRANKDAMP_KERNEL),m4f)
   CRANKDAMP_SRC += $(CRANKDAMP_ROOT)/port/cortex-m/cd_matvec4_m4f.S
-  CRANKDAMP_DEFS += -DCD_FMA -DCD_MATVEC4_GROUPS=cd_matvec4_groups_f32 -DCD_BLOCKS2=cd_blocks2_f32
+  CRANKDAMP_DEFS += -DCD_FMA -DCD_MATVEC4_GROUPS=cd_matvec4_groups_f32 -DCD_BLOCKS2=cd_blocks2_f32 \
+                    -DCD_MATVEC_ROW=cd_matvec_row_f32
 endif
 ifeq ($(CRANKDAMP_CONST_Q),yes)
   CRANKDAMP_DEFS += -DCD_CONST_Q=CD_$(shell echo $(CRANKDAMP_ENGINE) | tr a-z A-Z)_ \
