@@ -1474,7 +1474,7 @@ static inline void section_loop(const cd_state *s, const cd_tables *t, cd_output
     for (i = 0; i < t->n_section; ++i) {
         cd_real twist = cd_sub(out->angle_rad[t->section_mass_a[i]], out->angle_rad[t->section_mass_b[i]], &f);
         cd_real torque = cd_mul(t->section_k[i], CD_Q(t, q_k), twist, CD_Q(t, q_angle), CD_Q(t, q_torque), &f);
-        cd_real mean = cd_acc_to(cd_mac(cd_acc_zero(), t->mean_gain_sum[i], fired),
+        cd_real mean = cd_acc_to(prod_acc(t->mean_gain_sum[i], fired),
                                  CD_Q(t, q_mean_gain) + CD_Q(t, q_input), CD_Q(t, q_torque), &held);
         cd_real alt;
         if (misfire == 1) {
