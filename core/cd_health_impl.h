@@ -159,17 +159,23 @@ static void health_init(cd_state *s)
 static void fatigue_step(cd_state *s, const cd_tables *t, uint32_t *flags)
 {
     const int nf = t->n_fat, ih = t->n_cyl + 1, nin = t->n_input;
+    const cd_real uh = s->u[ih];
     cd_acc acc[CD_ROWS4(CD_TABLE_MAX_FATIGUE)];
+    cd_real stress[CD_TABLE_MAX_FATIGUE];
     int j;
     matvec4(t->fat_rows, s->x, 0, nf, t->n_state, acc);
+    /* the stresses first, the feed-through (where there is one) added
+     * after (the same sums): no test and no reload in the loops */
     for (j = 0; j < nf; ++j) {
-        cd_real v = cd_acc_to(cd_mac(acc[j], t->fat_h[j], s->u[ih]), CD_Q(t, q_fat) + CD_Q(t, q_state),
-                              CD_Q(t, q_stress), flags);
-        if (t->has_feedthrough) {
-            v = cd_add(v, cd_acc_to(dot(t->fat_d + j * nin, s->u, nin), CD_Q(t, q_fat_d) + CD_Q(t, q_input),
-                                    CD_Q(t, q_stress), flags), flags);
-        }
-        rf_sample(&s->rf[j], t, v, flags);
+        stress[j] = cd_acc_to(cd_mac(acc[j], t->fat_h[j], uh), CD_Q(t, q_fat) + CD_Q(t, q_state), CD_Q(t, q_stress),
+                              flags);
+    }
+    for (j = 0; (t->has_feedthrough != 0u) && (j < nf); ++j) {
+        stress[j] = cd_add(stress[j], cd_acc_to(dot(&t->fat_d[j * nin], s->u, nin), CD_Q(t, q_fat_d) + CD_Q(t, q_input),
+                                                CD_Q(t, q_stress), flags), flags);
+    }
+    for (j = 0; j < nf; ++j) {
+        rf_sample(&s->rf[j], t, stress[j], flags);
     }
     if (s->rf_tick < (uint32_t)nf) {
         rf_rate_update(&s->rf[s->rf_tick], t);
