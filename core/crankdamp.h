@@ -69,11 +69,11 @@
  *
  * Stack, bytes (make target-report: gcc's -fcallgraph-info graph from each
  * entry point down, the assembly kernels' frames added), cd_step /
- * cd_outputs: Cortex-M4F float 360 / 352, Cortex-M3 fixed 744 / 608,
- * Cortex-M0 fixed 840 / 696 plus libgcc's 64-bit helpers (868 in all,
- * measured by make qemu-check with a painted stack); with the health
- * counters' code the deeper of the two is M4F 420, M3 728, M0 960 (before
- * the Maxwell solve, which added 40 and 32 to the fixed builds' cd_step).
+ * cd_outputs with the health counters' code: Cortex-M4F float 468 / 280,
+ * Cortex-M3 fixed 712 / 544, Cortex-M0 fixed 888 / 712 plus libgcc's
+ * 64-bit helpers; measured by make qemu-check with a painted stack on the
+ * reference's tables (no health), the deeper of the two: M4F 376, M3 792,
+ * M0 908 in all.
  *
  * Instructions, call included (make target-report: QEMU, -icount, the
  * scenario of port/cortex-m/examples/scenario.h, 40000 steps of a run-up
@@ -81,9 +81,9 @@
  * outputs read at 1 kHz): cd_step; cd_outputs of every group; the worst
  * millisecond, 20 steps and one read:
  *                                                  step       read   per ms
- *   mps2-an386 M4F float (CD_FMA, kernels)      1403 .. 1423    1996    30376
- *   mps2-an385 M3 fixed (CD_CONST_Q, kernels)   2771 .. 2789    3765    59465
- *   micro:bit  M0 fixed (CD_CONST_Q)           24110 .. 24486  42481   529091
+ *   mps2-an386 M4F float (CD_FMA, kernels)      1260 .. 1280    1659    27184
+ *   mps2-an385 M3 fixed (CD_CONST_Q, kernels)   2767 .. 2785    3511    59131
+ *   micro:bit  M0 fixed (CD_CONST_Q)           23990 .. 24366  41908   526118
  * (tables without health: the counters cost one test of a table flag a
  * step; with them, see "Health" below.)
  * Under QEMU -icount shift=0 an instruction takes 1 ns, so a 50 us step
@@ -105,10 +105,11 @@
  *     Newtonian film pays the one test of the flag;
  *   - a cylinder misfiring (its fire_mask bit clear): on the M4F 5 more
  *     instructions per misfiring cylinder (measured before the boost law,
- *     on 1358 a step), on the M3 2; and in cd_outputs' CD_OUT_SECTION a
- *     loop over the cylinders per section (the section means of the
- *     over-stress criterion: one multiply-add per section and misfiring
- *     cylinder), none while every cylinder fires;
+ *     on 1358 a step), on the M3 2; and in cd_outputs' CD_OUT_SECTION the
+ *     section means of the over-stress criterion: one misfiring cylinder
+ *     one product and one sum more per section (M4F: 75 a read), several
+ *     a loop over the cylinders first (one multiply-add per section and
+ *     misfiring cylinder), none while every cylinder fires;
  *   - an input NaN (float builds) or out of its range (the *_CLAMPED
  *     flags), angle_valid or engine_torque_off set; a table position at or
  *     beyond a table's end (speed at speed_max for the convection table,
