@@ -16,15 +16,15 @@ extern const cd_tables cd_ruby70_tables;
 /* the fixed-point formats, for a core built with -DCD_CONST_Q=CD_RUBY70_ */
 #define CD_RUBY70_q_time 45
 #define CD_RUBY70_q_pq 31
-#define CD_RUBY70_q_bd 41
+#define CD_RUBY70_q_bd 42
 #define CD_RUBY70_q_state 28
-#define CD_RUBY70_q_input 18
-#define CD_RUBY70_q_ca 32
+#define CD_RUBY70_q_input 17
+#define CD_RUBY70_q_ca 31
 #define CD_RUBY70_q_da 30
-#define CD_RUBY70_q_angle 30
-#define CD_RUBY70_q_cs 25
+#define CD_RUBY70_q_angle 26
+#define CD_RUBY70_q_cs 23
 #define CD_RUBY70_q_ds 30
-#define CD_RUBY70_q_speed 23
+#define CD_RUBY70_q_speed 21
 #define CD_RUBY70_q_k 9
 #define CD_RUBY70_q_torque 15
 #define CD_RUBY70_q_stress_per_torque 15
@@ -43,18 +43,18 @@ extern const cd_tables cd_ruby70_tables;
 #define CD_RUBY70_q_temp 22
 #define CD_RUBY70_q_heat 59
 #define CD_RUBY70_q_conv 26
-#define CD_RUBY70_q_power 16
+#define CD_RUBY70_q_power 12
 #define CD_RUBY70_q_visc_step 31
 #define CD_RUBY70_q_conv_step 37
 #define CD_RUBY70_q_gap 44
 #define CD_RUBY70_q_rpm2 8
 #define CD_RUBY70_q_ca_h 42
-#define CD_RUBY70_q_cs_h 35
+#define CD_RUBY70_q_cs_h 34
 #define CD_RUBY70_q_age_step 38
 #define CD_RUBY70_q_age 72
 #define CD_RUBY70_q_age_step_h 57
 #define CD_RUBY70_q_age_hours 30
-#define CD_RUBY70_q_fat 52
+#define CD_RUBY70_q_fat 51
 #define CD_RUBY70_q_fat_h 62
 #define CD_RUBY70_q_fat_d 62
 #define CD_RUBY70_q_fat_inv 62
@@ -66,6 +66,6 @@ extern const cd_tables cd_ruby70_tables;
 #define CD_RUBY70_q_mean_gain 28
 
 /* FNV-1a 64 of this header above this comment: cd_ruby70.c refuses another */
-#define CD_RUBY70_HEADER_HASH 0x36f65d14b71a17b0ULL
+#define CD_RUBY70_HEADER_HASH 0xf2a87e897e457a10ULL
 
 #endif

@@ -1,6 +1,8 @@
 /* gen_tables.c - see gen_tables.h */
 #include "gen_tables.h"
 
+#include "crankdamp.h" /* CD_TEMP_EXTRA_BITS */
+
 #include "excitation.h"
 #include "maxwell.h"
 
@@ -310,6 +312,24 @@ static int build_shaft(const cd_engine *e, const cd_gen_options *opt, cd_gen *g,
     return 0;
 }
 
+/* The modal hold on the rigid-body block (tools/FORMAT.md, the external
+ * torque): the shaft's mean speed relaxes to the measured one with a
+ * corner CD_GEN_HOLD_RATIO below the lowest frequency the model carries:
+ * order 0.5 at the lowest speed, a shaker's frequency, the first elastic
+ * mode. */
+static void hold_rigid(const cd_engine *e, const cd_gen_options *opt, cd_gen *g)
+{
+    double f_low_hz = sqrt(g->ssm.w2[1]) / (2.0 * CD_PI);
+    if (e->n_cyl > 0) {
+        f_low_hz = fmin(f_low_hz, 0.5 * e->speed_min_rpm / 60.0);
+    }
+    if (opt->ext_amp_nm > 0.0 && opt->ext_freq_hz > 0.0) {
+        f_low_hz = fmin(f_low_hz, opt->ext_freq_hz);
+    }
+    g->hold_rate_per_s = 2.0 * CD_PI * f_low_hz / CD_GEN_HOLD_RATIO;
+    g->hold_applied = ssm_hold_rigid(&g->ssm, g->hold_rate_per_s);
+}
+
 /* The real modal form of the shaft, its modes kept to twice the
  * excitation band unless the options say otherwise. */
 static int build_modes(const cd_engine *e, const cd_gen_options *opt, cd_gen *g,
@@ -348,6 +368,7 @@ static int build_modes(const cd_engine *e, const cd_gen_options *opt, cd_gen *g,
     if (g->ssm.n_state > CD_TABLE_MAX_STATE) {
         return cd_err_set(err, e->path, 0, "", "too many retained states for the core");
     }
+    hold_rigid(e, opt, g);
     return 0;
 }
 
@@ -381,16 +402,21 @@ static int build_sections(const cd_engine *e, cd_gen *g, cd_err *err)
     return 0;
 }
 
-/* Give every block the same range: its worst case becomes 1. */
-static void scale_blocks(cd_gen *g)
+/* Give every block the same range: its worst case becomes 1, or, when
+ * the external torque's full range t_nm on top of it needs more, that sum
+ * becomes CD_GEN_MARGIN (the state format carries 2 CD_GEN_MARGIN). */
+static void scale_blocks(cd_gen *g, double t_nm)
 {
     double scale[CD_SSM_MAX_Z];
     int b, row;
     for (b = 0, row = 0; b < g->ssm.n_block; ++b) {
         double w = g->worst_state[row];
+        double x = g->ext_l1_state[row];
         if (g->ssm.block_size[b] == 2) {
             w = fmax(w, g->worst_state[row + 1]);
+            x = fmax(x, g->ext_l1_state[row + 1]);
         }
+        w = fmax(w, (w + x * t_nm) / CD_GEN_MARGIN);
         scale[b] = w > 0.0 ? 1.0 / w : 1.0;
         g->block_scale[b] = scale[b];
         row += g->ssm.block_size[b];
@@ -447,8 +473,51 @@ static void common_sum(int *q_a, int q_x, int *q_b, int q_u)
     *q_b = sum - q_u;
 }
 
+/* The largest heat flow of the two paths: (hA + G) times the widest
+ * difference the temperature clamps allow. */
+static double heat_paths_w(const cd_gen *g)
+{
+    return (max_abs(g->conv_w_per_k, CD_GEN_N_CONV) + g->engine_conductance_w_per_k) *
+           (g->temp_max_degc - g->temp_min_degc);
+}
+
+/* The range a signal of kind k (GEN_EXT_*) needs for the external
+ * torque's whole accepted range on top of the engine's steady worst case
+ * worst: any waveform of |T| <= ext_torque_max_nm, its mean included,
+ * reaches at most the l1 gain times that. */
+static double ext_need(const cd_gen *g, double worst, int k)
+{
+    return worst + g->ext_l1[k] * g->ext_torque_max_nm;
+}
+
+/* The largest |T| the formats carry for every waveform on top of the
+ * engine's steady worst case: per format (full scale - worst) / l1. */
+static double ext_capacity(const cd_gen *g)
+{
+    const double fs = 2147483647.0;
+    const double full[GEN_EXT_N] = {0.0, ldexp(fs, -g->q_angle), ldexp(fs, -g->q_speed),
+                                    ldexp(fs, -g->q_torque), ldexp(fs, -g->q_stress),
+                                    ldexp(fs, -g->q_input)};
+    const double worst[GEN_EXT_N] = {0.0, g->worst_angle_rad, g->worst_speed_rad_per_s,
+                                     g->worst_torque_nm, g->worst_stress_pa, g->worst_input_nm};
+    /* the heat balance's sum: the film's power and both heat paths */
+    const double film_w = ldexp(fs, -g->q_power) - heat_paths_w(g);
+    double cap = full[GEN_EXT_INPUT]; /* the torque itself is held in q_input */
+    int k;
+    for (k = GEN_EXT_ANGLE; k < GEN_EXT_N; ++k) {
+        if (g->ext_l1[k] > 0.0) {
+            cap = fmin(cap, fmax(full[k] - worst[k], 0.0) / g->ext_l1[k]);
+        }
+    }
+    if (g->ext_l1_power > 0.0) {
+        cap = fmin(cap, fmax(sqrt(fmax(film_w, 0.0)) - sqrt(g->worst_power_w), 0.0) / g->ext_l1_power);
+    }
+    return cap;
+}
+
 /* The formats of the shaft's arrays and signals: constants fill their
- * int32; signals keep CD_GEN_MARGIN head-room over the worst case. */
+ * int32; signals keep CD_GEN_MARGIN head-room over the worst case, and
+ * carry the external torque's accepted range on top of it (ext_need). */
 static void shaft_formats(cd_gen *g)
 {
     const cd_ssm *s = &g->ssm;
@@ -460,8 +529,11 @@ static void shaft_formats(cd_gen *g)
     g->q_state = q_fit(CD_GEN_MARGIN);
     /* head-room over the steady worst case, and at least every cylinder
      * input's instantaneous bound (a measured trace's peak can exceed the
-     * margin over its largest order) */
-    g->q_input = q_signal(g, fmax(CD_GEN_MARGIN * g->worst_input_nm, g->cyl_input_peak_nm), GEN_F_q_input);
+     * margin over its largest order), the external torque's range and the
+     * film torque it drives on top of the engine's */
+    g->q_input = q_signal(g, fmax(fmax(CD_GEN_MARGIN * g->worst_input_nm, g->cyl_input_peak_nm),
+                                  ext_need(g, g->worst_input_nm, GEN_EXT_INPUT)),
+                          GEN_F_q_input);
     g->q_ca = q_fit(max_abs_2d(s->ca, s->n_dof, s->n_state, CD_SSM_MAX_Z));
     g->q_cs = q_fit(max_abs_2d(s->cs, s->n_dof, s->n_state, CD_SSM_MAX_Z));
     common_sum(&g->q_pq, g->q_state, &g->q_bd, g->q_input);
@@ -469,16 +541,19 @@ static void shaft_formats(cd_gen *g)
     common_sum(&g->q_cs, g->q_state, &g->q_cs_h, g->q_input);
     g->q_da = q_fit(max_abs(s->da, s->n_dof * s->n_in));
     g->q_ds = q_fit(max_abs(s->ds, s->n_dof * s->n_in));
-    g->q_angle = q_fit(CD_GEN_MARGIN * g->worst_angle_rad);
-    g->q_speed = q_signal(g, CD_GEN_MARGIN * g->worst_speed_rad_per_s, GEN_F_q_speed);
+    g->q_angle = q_fit(fmax(CD_GEN_MARGIN * g->worst_angle_rad, ext_need(g, g->worst_angle_rad, GEN_EXT_ANGLE)));
+    g->q_speed = q_signal(g, fmax(CD_GEN_MARGIN * g->worst_speed_rad_per_s,
+                                  ext_need(g, g->worst_speed_rad_per_s, GEN_EXT_SPEED)),
+                          GEN_F_q_speed);
     g->q_k = q_fit(max_abs(g->section_k, g->n_section));
-    g->q_torque = q_fit(CD_GEN_MARGIN * g->worst_torque_nm);
+    g->q_torque = q_fit(fmax(CD_GEN_MARGIN * g->worst_torque_nm, ext_need(g, g->worst_torque_nm, GEN_EXT_TORQUE)));
     g->q_stress_per_torque = q_fit(max_abs(g->stress_per_torque, g->n_section)); /* >= the nominal */
     g->q_mean_gain = q_fit(fmax(max_abs(&g->mean_gain[0][0], CD_MAX_CONN * CD_MAX_CYL),
                                 max_abs(g->mean_gain_sum, g->n_section)));
     /* the over-stress limit is held in the stresses' format: it must fit
      * as well as the stresses (a shaft without stress data has none) */
-    g->q_stress = q_fit(fmax(CD_GEN_MARGIN * g->worst_stress_pa, g->stress_limit_pa));
+    g->q_stress = q_fit(fmax(fmax(CD_GEN_MARGIN * g->worst_stress_pa, g->stress_limit_pa),
+                             ext_need(g, g->worst_stress_pa, GEN_EXT_STRESS)));
     /* the core adds the ring's step / J to it in this format */
     g->q_gain = q_fit(fabs(g->housing_speed_gain) + fabs(g->ring_step_per_inertia));
 }
@@ -511,11 +586,18 @@ static void table_formats(cd_gen *g)
      * (hA + G) times the widest difference the temperature clamps allow,
      * the oil at temp_max and the air and the nose at temp_min (a locked or
      * a free ring cooling has no film power at all) */
-    g->q_power = q_signal(g, CD_GEN_MARGIN * (g->worst_power_w +
-                                              (max_abs(g->conv_w_per_k, CD_GEN_N_CONV) +
-                                               g->engine_conductance_w_per_k) *
-                                                  (g->temp_max_degc - g->temp_min_degc)),
-                          GEN_F_q_power);
+    {
+        /* with the external torque's film power on top of the engine's,
+         * (sqrt(P) + sqrt(c) l1_y T)^2; no coarser than the heat balance's
+         * shift allows (cd_schema.h, heat_shift_min), which the steady
+         * sizing always meets: beyond, the accepted range narrows */
+        double film_w = sqrt(g->worst_power_w) + g->ext_l1_power * g->ext_torque_max_nm;
+        int q_min = 1 + g->q_temp + CD_TEMP_EXTRA_BITS - g->q_heat;
+        g->q_power = q_signal(g, fmax(CD_GEN_MARGIN * (g->worst_power_w + heat_paths_w(g)),
+                                      film_w * film_w + heat_paths_w(g)),
+                              GEN_F_q_power);
+        g->q_power = g->q_power < q_min ? q_min : g->q_power;
+    }
 }
 
 int gen_build(const cd_engine *e, const cd_gen_options *opt, cd_gen *g, cd_err *err)
@@ -533,10 +615,16 @@ int gen_build(const cd_engine *e, const cd_gen_options *opt, cd_gen *g, cd_err *
     }
     /* the film's coefficient at both ends of the viscosity table */
     g->worst_coef = link_c[1];
-    if (gen_worst_case(e, opt, g, link_c, g->has_damper ? 2 : 1, err) != 0) {
+    if (gen_worst_case(e, opt, g, link_c, g->has_damper ? 2 : 1, err) != 0 ||
+        gen_ext_envelope(g, link_c, g->has_damper ? 2 : 1, err) != 0) {
         return -1;
     }
-    scale_blocks(g);
+    /* the external torque's accepted range: the input format's head-room
+     * over the steady worst case (a load fluctuation or a shaker up to
+     * CD_GEN_MARGIN times the largest cylinder torque, 4.5 x the rated
+     * torque of the reference), carried by every format below */
+    g->ext_torque_max_nm = CD_GEN_MARGIN * g->worst_input_nm;
+    scale_blocks(g, g->ext_torque_max_nm);
     housing_film(g);
 
     /* the description's operating range (without cylinders the speed only
@@ -548,11 +636,17 @@ int gen_build(const cd_engine *e, const cd_gen_options *opt, cd_gen *g, cd_err *
     g->temp_max_degc = CD_VISC_T_MAX_DEGC;
     g->oil_limit_degc = g->oil_damper ? e->oil.max_temp_degc : CD_VISC_T_MAX_DEGC;
     g->stress_limit_pa = e->material.allowable_stress_pa;
-    /* the external torque may use the input format's whole head-room */
-    g->ext_torque_max_nm = CD_GEN_MARGIN * g->worst_input_nm;
-
     shaft_formats(g);
     table_formats(g);
+    /* what the formats carry (less than asked where a format hit the
+     * bounds of its field): the accepted range narrows to it, so that no
+     * torque inside it saturates; without a finite l1 norm (a mode with
+     * no damping) no range is carried for every waveform, and the range
+     * stays (the saturation flag tells) */
+    g->ext_capacity_nm = g->ext_l1_finite ? ext_capacity(g) : 0.0;
+    if (g->ext_l1_finite && g->ext_capacity_nm < g->ext_torque_max_nm) {
+        g->ext_torque_max_nm = g->ext_capacity_nm;
+    }
     if (gen_health_tables(e, opt, g, err) != 0) {
         return -1;
     }

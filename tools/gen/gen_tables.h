@@ -21,6 +21,7 @@
 #define CD_GEN_ANGLE_N (1 << CD_GEN_ANGLE_BITS)
 #define CD_GEN_MARGIN 4.0        /* signal head-room over the steady worst case */
 #define CD_GEN_OVERSPEED 1.25    /* speed clamp over speed_max */
+#define CD_GEN_HOLD_RATIO 100.0  /* lowest carried frequency over the rigid-body hold's corner */
 
 typedef struct {
     double keep_hz;              /* < 0: default (2 x the top excitation frequency); 0: keep all */
@@ -30,6 +31,12 @@ typedef struct {
     int shaker_only;             /* non-zero: the engine's own cases are left out */
     int health;                  /* non-zero: the health counters (oil ageing) on */
 } cd_gen_options;
+
+/* the shared formats of the external torque's envelope (gen_ext.c) */
+enum {
+    GEN_EXT_STATE, GEN_EXT_ANGLE, GEN_EXT_SPEED, GEN_EXT_TORQUE, GEN_EXT_STRESS, GEN_EXT_INPUT,
+    GEN_EXT_N
+};
 
 typedef struct {
     char name[64];               /* C identifier stem, e.g. ruby70 */
@@ -129,6 +136,23 @@ typedef struct {
     double worst_torque_nm, worst_stress_pa, worst_power_w, worst_coef;
     double block_scale[CD_SSM_MAX_Z];
 
+    /* the external torque's envelope (gen_ext.c): the modal hold's rate on
+     * the rigid-body block (1/s) and whether it applied (the absolute
+     * damping may relax it faster already); per N m of external torque the
+     * l1 norm of the impulse response (the largest |value| any waveform
+     * of 1 N m reaches) of every unscaled modal state and, per shared
+     * format, of the quantities carried in it (the worst over the film's
+     * coefficient range); ext_l1_power: sqrt(c) times the relative
+     * speed's, so that the film's power of the external torque alone is
+     * (ext_l1_power T)^2.  ext_l1_finite 0: a mode without damping (the
+     * l1 norm is infinite). */
+    double hold_rate_per_s;
+    int hold_applied, ext_l1_finite;
+    double ext_l1_state[CD_SSM_MAX_Z];
+    double ext_l1[GEN_EXT_N];
+    double ext_l1_power;
+    double ext_capacity_nm;      /* the largest range the formats carry (before the choice) */
+
     /* Q formats (fractional bits): int q_time, q_pq, ... (CD_Q_FIELDS) */
 #define GEN_Q_MEMBER(f) int f;
     CD_Q_FIELDS(GEN_Q_MEMBER)
@@ -222,6 +246,11 @@ int gen_build(const cd_engine *e, const cd_gen_options *opt, cd_gen *g, cd_err *
  * damper coefficients link_c[0 .. n_c) (gen_worst.c; gen_build's part). */
 int gen_worst_case(const cd_engine *e, const cd_gen_options *opt, cd_gen *g,
                    const double *link_c, int n_c, cd_err *err);
+
+/* The external torque's envelope of g (gen_ext.c; gen_build's part, after
+ * the worst case and before the blocks are scaled): the l1 gains of
+ * cd_gen, for the film coefficients link_c[0 .. n_c). */
+int gen_ext_envelope(cd_gen *g, const double *link_c, int n_c, cd_err *err);
 
 /* Write DIR/cd_NAME.h and DIR/cd_NAME.c atomically (temporary files then
  * rename): either both new files are there or the old ones are untouched.

@@ -411,6 +411,31 @@ done:
     return rc;
 }
 
+int ssm_hold_rigid(cd_ssm *s, double rate_per_s)
+{
+    int b, r = 0, row = -1, bi = -1, j;
+    double hold[4];
+    for (b = 0; b < s->n_block; ++b) {
+        /* the slowest real block: the rigid-body speed (exactly 0 without
+         * absolute damping, -sum c_abs / sum J with it) */
+        if (s->block_size[b] == 1 && (bi < 0 || fabs(s->block_re[b]) < fabs(s->block_re[bi]))) {
+            bi = b;
+            row = r;
+        }
+        r += s->block_size[b];
+    }
+    if (bi < 0 || !(rate_per_s > 0.0) || s->block_re[bi] <= -rate_per_s) {
+        return 0; /* no rigid block, no hold, or damped faster already */
+    }
+    s->block_re[bi] = -rate_per_s;
+    s->block_pq[2 * bi] = exp(-rate_per_s * s->step_s);
+    hold_integral(1, -rate_per_s, 0.0, s->step_s, hold);
+    for (j = 0; j < s->n_in; ++j) {
+        s->bd[row * s->n_in + j] = hold[0] * s->bc[row * s->n_in + j];
+    }
+    return 1;
+}
+
 void ssm_scale_blocks(cd_ssm *s, const double *factor_per_block)
 {
     int b, r, i, j, row = 0;

@@ -70,6 +70,15 @@ typedef struct {
 int ssm_build(const cd_model *m, int n_in, const int *input_dof, double step_s,
               double keep_hz, cd_ssm *s, cd_err *err);
 
+/* The modal hold (before ssm_scale_blocks): the rigid-body block (the
+ * slowest real one) relaxes at least at rate_per_s (1/s): its eigenvalue
+ * min(sigma, -rate), its pole and hold integral recomputed; bc, ca, cs
+ * unchanged.  The rigid-body speed is the shaft's mean speed less the
+ * speed the ECU measures; the hold makes a deviation slower than the
+ * corner rate / 2 pi part of the measured speed (tools/FORMAT.md, the
+ * external torque).  Returns 1 when it changed the block, else 0. */
+int ssm_hold_rigid(cd_ssm *s, double rate_per_s);
+
 /* Scale the basis of each block by a positive factor (state -> factor *
  * state): keeps the block form, rescales bd, bc, ca, cs.  Used to give
  * every state a similar range for one fixed-point format. */

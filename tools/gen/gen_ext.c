@@ -1,0 +1,322 @@
+/* gen_ext.c - the external torque's envelope (see gen_tables.h): the l1
+ * norm of the discrete impulse response from the external torque to every
+ * quantity the fixed build carries, the shaft coupled to the ring through
+ * the film.
+ *
+ * For a linear, time-invariant discrete system y_k = sum_j h_{k-j} u_j the
+ * largest |y| any input with |u| <= U can reach is U sum_k |h_k| (the l1
+ * norm of h; the input sign(h_{K-k}) attains it: e.g. M. A. Dahleh and
+ * I. J. Diaz-Bobillo, Control of Uncertain Systems: A Linear Programming
+ * Approach, 1995, ch. 4).  The system here is the shaft's modal blocks as
+ * the core holds them (the rigid-body block with its hold), the ring's
+ * speed and the relative angle, the film c (v_h - w_r) closed around them
+ * at a frozen coefficient (both ends of the table: the worst of the two),
+ * discretised exactly with the input held over the step (the matrix
+ * exponential of the augmented system), and summed to convergence.
+ */
+#include "gen_tables.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define EXT_NZ (CD_SSM_MAX_Z + 2)           /* modal states, ring speed, relative angle */
+#define EXT_NA (EXT_NZ + 1)                 /* augmented with the held input */
+#define EXT_ROWS (CD_SSM_MAX_Z + 3 * CD_MAX_MASS + CD_MAX_CONN + 8)
+#define EXT_MAX_STEPS 4000000L              /* 200 s at 50 us: the sum's cap */
+#define EXT_WINDOW 2000L                    /* convergence test every so many steps */
+#define EXT_TOL 1e-7                        /* relative tail at which the sum stops */
+
+/* the kinds of output rows, each a shared format of the core */
+enum {
+    K_STATE = GEN_EXT_STATE, K_ANGLE = GEN_EXT_ANGLE, K_SPEED = GEN_EXT_SPEED,
+    K_TORQUE = GEN_EXT_TORQUE, K_STRESS = GEN_EXT_STRESS, K_INPUT = GEN_EXT_INPUT
+};
+
+typedef struct {
+    int nz;                        /* states of the coupled model */
+    double a[EXT_NZ * EXT_NZ];     /* continuous, row-major */
+    double b[EXT_NZ];
+    int rows;
+    double c[EXT_ROWS * EXT_NZ];   /* outputs, row-major */
+    double d[EXT_ROWS];
+    int kind[EXT_ROWS], index[EXT_ROWS];
+} ext_sys;
+
+/* the working arrays of one envelope (allocated: they are large) */
+typedef struct {
+    ext_sys x;
+    double l1[EXT_ROWS];
+    double p[EXT_NA * EXT_NA], term[EXT_NA * EXT_NA], t2[EXT_NA * EXT_NA];
+    double m[EXT_NA * EXT_NA], e[EXT_NA * EXT_NA];
+    double phi[EXT_NZ * EXT_NZ], z[EXT_NZ], zn[EXT_NZ];
+} ext_work;
+
+/* exp(m) of an n x n row-major matrix by scaling and squaring with a
+ * Taylor series (the norm scaled below 1/2, 20 terms: truncation below
+ * 1e-20 of the norm); out and m may not alias. */
+static void expm(ext_work *w, int n, const double *m, double *out)
+{
+    double *p = w->p, *term = w->term, *t2 = w->t2;
+    double norm = 0.0, sc;
+    int i, j, l, k, sq = 0;
+    for (i = 0; i < n; ++i) {
+        double r = 0.0;
+        for (j = 0; j < n; ++j) {
+            r += fabs(m[i * n + j]);
+        }
+        norm = fmax(norm, r);
+    }
+    while (norm > 0.5 && sq < 60) {
+        norm *= 0.5;
+        ++sq;
+    }
+    sc = ldexp(1.0, -sq);
+    for (i = 0; i < n * n; ++i) {
+        p[i] = m[i] * sc;
+        term[i] = (i / n == i % n) ? 1.0 : 0.0;
+        out[i] = term[i];
+    }
+    for (k = 1; k <= 20; ++k) {
+        for (i = 0; i < n; ++i) {
+            for (j = 0; j < n; ++j) {
+                double acc = 0.0;
+                for (l = 0; l < n; ++l) {
+                    acc += term[i * n + l] * p[l * n + j];
+                }
+                t2[i * n + j] = acc / (double)k;
+            }
+        }
+        for (i = 0; i < n * n; ++i) {
+            term[i] = t2[i];
+            out[i] += term[i];
+        }
+    }
+    for (; sq > 0; --sq) {
+        for (i = 0; i < n; ++i) {
+            for (j = 0; j < n; ++j) {
+                double acc = 0.0;
+                for (l = 0; l < n; ++l) {
+                    acc += out[i * n + l] * out[l * n + j];
+                }
+                t2[i * n + j] = acc;
+            }
+        }
+        memcpy(out, t2, (size_t)(n * n) * sizeof *out);
+    }
+}
+
+/* An output row: coefficients over the states and the feed-through. */
+static double *add_row(ext_sys *x, int kind, int index, double d)
+{
+    double *r = x->c + x->rows * EXT_NZ;
+    memset(r, 0, EXT_NZ * sizeof *r);
+    x->d[x->rows] = d;
+    x->kind[x->rows] = kind;
+    x->index[x->rows] = index;
+    ++x->rows;
+    return r;
+}
+
+/* The coupled model at the film coefficient c (0: no ring). */
+static void coupled_model(const cd_gen *g, double c, ext_sys *x)
+{
+    const cd_ssm *s = &g->ssm;
+    const int ns = s->n_state, nin = s->n_in, ie = g->n_cyl + 2, ih = g->n_cyl + 1;
+    const int h = g->housing_dof, ring = g->has_damper && c > 0.0;
+    /* the film T = (c / e) (cs_h x - w_r + ds_he u), e = 1 + c ds_hh */
+    const double e = ring ? 1.0 + c * s->ds[h * nin + ih] : 1.0;
+    const double kf = ring ? c / e : 0.0, dfe = kf * s->ds[h * nin + ie];
+    double tf[EXT_NZ] = {0}; /* the film torque's row */
+    int b, r, i, j, row;
+    memset(x, 0, sizeof *x);
+    x->nz = ns + (ring ? 2 : 0);
+    for (b = 0, row = 0; b < s->n_block; ++b) {
+        x->a[row * EXT_NZ + row] = s->block_re[b];
+        if (s->block_size[b] == 2) {
+            x->a[row * EXT_NZ + row + 1] = s->block_im[b];
+            x->a[(row + 1) * EXT_NZ + row] = -s->block_im[b];
+            x->a[(row + 1) * EXT_NZ + row + 1] = s->block_re[b];
+        }
+        row += s->block_size[b];
+    }
+    if (ring) {
+        for (j = 0; j < ns; ++j) {
+            tf[j] = kf * s->cs[h * CD_SSM_MAX_Z + j];
+        }
+        tf[ns] = -kf;
+    }
+    for (r = 0; r < ns; ++r) {
+        for (j = 0; j < x->nz; ++j) {
+            x->a[r * EXT_NZ + j] -= s->bc[r * nin + ih] * tf[j];
+        }
+        x->b[r] = s->bc[r * nin + ie] - s->bc[r * nin + ih] * dfe;
+    }
+    if (ring) {
+        for (j = 0; j < x->nz; ++j) {
+            x->a[ns * EXT_NZ + j] = tf[j] / g->ring_inertia_kgm2; /* ring speed */
+            x->a[(ns + 1) * EXT_NZ + j] = tf[j] / c;                /* relative angle */
+        }
+        x->b[ns] = dfe / g->ring_inertia_kgm2;
+        x->b[ns + 1] = dfe / c;
+    }
+    for (r = 0; r < ns; ++r) {
+        add_row(x, K_STATE, r, 0.0)[r] = 1.0;
+    }
+    for (i = 0; i < g->model.n; ++i) {
+        double *ra = add_row(x, K_ANGLE, i, s->da[i * nin + ie] - s->da[i * nin + ih] * dfe);
+        double *rs;
+        for (j = 0; j < x->nz; ++j) {
+            ra[j] = (j < ns ? s->ca[i * CD_SSM_MAX_Z + j] : 0.0) - s->da[i * nin + ih] * tf[j];
+        }
+        rs = add_row(x, K_SPEED, i, s->ds[i * nin + ie] - s->ds[i * nin + ih] * dfe);
+        for (j = 0; j < x->nz; ++j) {
+            rs[j] = (j < ns ? s->cs[i * CD_SSM_MAX_Z + j] : 0.0) - s->ds[i * nin + ih] * tf[j];
+        }
+    }
+    for (i = 0; i < g->n_section; ++i) {
+        const double *ra = x->c + (ns + 2 * g->section_a[i]) * EXT_NZ;
+        const double *rb = x->c + (ns + 2 * g->section_b[i]) * EXT_NZ;
+        const double da = x->d[ns + 2 * g->section_a[i]] - x->d[ns + 2 * g->section_b[i]];
+        double *rt = add_row(x, K_TORQUE, i, g->section_k[i] * da);
+        double *rp = add_row(x, K_STRESS, i, g->section_k[i] * g->stress_per_torque[i] * da);
+        for (j = 0; j < x->nz; ++j) {
+            rt[j] = g->section_k[i] * (ra[j] - rb[j]);
+            rp[j] = rt[j] * g->stress_per_torque[i];
+        }
+    }
+    if (ring) {
+        const double *rah = x->c + (ns + 2 * h) * EXT_NZ;
+        double *rr = add_row(x, K_SPEED, -1, 0.0);        /* ring speed */
+        double *rv = add_row(x, K_SPEED, -2, dfe / c);    /* relative speed */
+        double *rf = add_row(x, K_INPUT, -1, dfe);        /* film torque */
+        double *rl = add_row(x, K_ANGLE, -2, 0.0);        /* relative angle */
+        double *rg = add_row(x, K_ANGLE, -1, x->d[ns + 2 * h]); /* ring angle */
+        rr[ns] = 1.0;
+        rl[ns + 1] = 1.0;
+        for (j = 0; j < x->nz; ++j) {
+            rv[j] = tf[j] / c;
+            rf[j] = tf[j];
+            rg[j] = rah[j] - (j == ns + 1 ? 1.0 : 0.0);
+        }
+    }
+}
+
+/* The held-input discretisation of x: phi (nz x nz, row-major) and gam. */
+static void discretise(ext_work *w, double dt, double *phi, double *gam)
+{
+    const ext_sys *x = &w->x;
+    double *m = w->m, *e = w->e;
+    const int n = x->nz, na = x->nz + 1;
+    int i, j;
+    memset(m, 0, sizeof w->m);
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < n; ++j) {
+            m[i * na + j] = x->a[i * EXT_NZ + j] * dt;
+        }
+        m[i * na + n] = x->b[i] * dt;
+    }
+    expm(w, na, m, e);
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < n; ++j) {
+            phi[i * n + j] = e[i * na + j];
+        }
+        gam[i] = e[i * na + n];
+    }
+}
+
+/* sum_k |h_k| of every output row of x into l1 (k = 0: the step of the
+ * impulse, outputs at its end as the core reads them).  Returns 0, or -1
+ * when the sum has not converged within EXT_MAX_STEPS (a mode without
+ * damping: the l1 norm is infinite). */
+static int impulse_l1(ext_work *w, double dt)
+{
+    const ext_sys *x = &w->x;
+    double *phi = w->phi, *z = w->z, *zn = w->zn, *l1 = w->l1;
+    double win[EXT_ROWS] = {0}, last[EXT_ROWS] = {0};
+    const int n = x->nz;
+    long k;
+    int i, j;
+    discretise(w, dt, phi, z);
+    for (i = 0; i < x->rows; ++i) {
+        l1[i] = 0.0;
+    }
+    for (k = 0; k < EXT_MAX_STEPS; ++k) {
+        for (i = 0; i < x->rows; ++i) {
+            double y = k == 0 ? x->d[i] : 0.0;
+            const double *cr = x->c + i * EXT_NZ;
+            if (x->kind[i] == K_STATE) {
+                y = z[x->index[i]];
+            } else {
+                for (j = 0; j < n; ++j) {
+                    y += cr[j] * z[j];
+                }
+            }
+            win[i] += fabs(y);
+        }
+        for (i = 0; i < n; ++i) {
+            double acc = 0.0;
+            for (j = 0; j < n; ++j) {
+                acc += phi[i * n + j] * z[j];
+            }
+            zn[i] = acc;
+        }
+        memcpy(z, zn, (size_t)n * sizeof *z);
+        if ((k + 1) % EXT_WINDOW == 0) {
+            /* converged when every row's tail, estimated from the decay of
+             * its last two windows, is below EXT_TOL of its sum */
+            int done = k + 1 >= 2 * EXT_WINDOW;
+            for (i = 0; i < x->rows; ++i) {
+                double ratio = last[i] > 0.0 ? win[i] / last[i] : 0.0;
+                l1[i] += win[i];
+                if (win[i] > 0.0 && (ratio >= 0.999 || win[i] * ratio / (1.0 - ratio) > EXT_TOL * l1[i])) {
+                    done = 0;
+                }
+                last[i] = win[i];
+                win[i] = 0.0;
+            }
+            if (done) {
+                return 0;
+            }
+        }
+    }
+    return -1;
+}
+
+int gen_ext_envelope(cd_gen *g, const double *link_c, int n_c, cd_err *err)
+{
+    ext_work *w = calloc(1, sizeof *w);
+    int ic, i;
+    if (w == NULL) {
+        return cd_err_set(err, "", 0, "", "out of memory");
+    }
+    memset(g->ext_l1_state, 0, sizeof g->ext_l1_state);
+    memset(g->ext_l1, 0, sizeof g->ext_l1);
+    g->ext_l1_power = 0.0;
+    g->ext_l1_finite = 1;
+    for (ic = 0; ic < n_c; ++ic) {
+        double c = g->has_damper ? link_c[ic] : 0.0, rel = 0.0;
+        coupled_model(g, c, &w->x);
+        if (impulse_l1(w, g->ssm.step_s) != 0) {
+            /* no bound: the formats keep the steady sizing */
+            g->ext_l1_finite = 0;
+            memset(g->ext_l1_state, 0, sizeof g->ext_l1_state);
+            memset(g->ext_l1, 0, sizeof g->ext_l1);
+            g->ext_l1_power = 0.0;
+            break;
+        }
+        for (i = 0; i < w->x.rows; ++i) {
+            const int kd = w->x.kind[i], ix = w->x.index[i];
+            if (kd == K_STATE) {
+                g->ext_l1_state[ix] = fmax(g->ext_l1_state[ix], w->l1[i]);
+            } else {
+                g->ext_l1[kd] = fmax(g->ext_l1[kd], w->l1[i]);
+            }
+            rel = kd == K_SPEED && ix == -2 ? w->l1[i] : rel;
+        }
+        /* the film's power c y^2 from the ext torque alone: (sqrt(c) l1_y)^2 */
+        g->ext_l1_power = fmax(g->ext_l1_power, sqrt(c) * rel);
+    }
+    free(w);
+    return 0;
+}
