@@ -352,6 +352,29 @@ enum cd_error {
  * (CD_ERR_INPUT). */
 #define CD_FIXED_NAN INT32_MIN
 
+/* The inputs of a step.  The core models the vibration about the mean
+ * speed the ECU measures (speed_rpm, which also advances the crank angle):
+ * the shaft's rigid-body speed in the outputs is its J-weighted mean speed
+ * less the measured one.  The cylinders' mean torque is taken out at the
+ * load mass, so the engine's own excitation has no mean.  The external
+ * torque (ext_torque_nm, at tables->ext_mass: a load fluctuation, a power
+ * take-off, a test rig's shaker) may have one: a mean or slow torque
+ * accelerates the whole engine, and the ECU sees that in the speed it
+ * measures.  So the deviation of the rigid-body speed decays: through the
+ * absolute damping, or, where that is slower, through the generator's
+ * modal hold on the rigid-body block, a corner of 1/100 of the lowest
+ * frequency the model carries (order 0.5 at the lowest speed: 0.05 Hz on
+ * the reference, whose absolute damping relaxes faster, at 0.64 Hz); its
+ * effect on the rigid-body share of a speed at the lowest order is at most
+ * 1 % (amplitude 0.005 %, phase 0.6 deg); angles about the mean and
+ * section torques carry none of it.  Every external torque within
+ * +-tables->ext_torque_max_nm, of any waveform (its mean, a square wave at
+ * a resonance), is carried by the fixed build's formats on top of the
+ * engine's own worst case: the generator sizes them from the l1 norm of
+ * the impulse response from this input to every quantity they hold, or
+ * narrows the range to what they carry (tools/FORMAT.md, "The external
+ * torque"); beyond it the torque is clamped (CD_FLAG_TORQUE_CLAMPED). */
+
 /* Status flags of a step (cd_output.flags); all are cleared each step. */
 #define CD_FLAG_SPEED_CLAMPED 0x0002u  /* speed NaN or outside [min, max] */
 #define CD_FLAG_LOAD_CLAMPED 0x0004u   /* load NaN or outside [0, 1] */
@@ -370,7 +393,8 @@ typedef struct {
     cd_real engine_temp_degc;  /* crank nose / coolant (q_temp) */
     uint32_t fire_mask;        /* bit c set: cylinder c + 1 fires; clear: misfire / cut-out */
     uint32_t engine_torque_off; /* non-zero: no cylinder torque at all (shaker tests) */
-    cd_real ext_torque_nm;     /* external torque at tables->ext_mass (q_input) */
+    cd_real ext_torque_nm;     /* external torque at tables->ext_mass, any waveform within
+                                * +-tables->ext_torque_max_nm, its mean included (q_input) */
     uint32_t angle_valid;      /* non-zero: resynchronise the crank angle to ... */
     uint32_t crank_phase;      /* ... this: 2^32 = 720 deg, 0 = firing TDC of cylinder 1 */
 } cd_input;

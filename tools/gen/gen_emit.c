@@ -386,13 +386,19 @@ void gen_summary(const cd_gen *g, FILE *out)
                  "speed %.4g rad/s, torque %.4g N m, stress %.4g MPa, damper %.4g W\n",
             CD_GEN_MARGIN, g->worst_input_nm, g->worst_angle_rad, g->worst_speed_rad_per_s,
             g->worst_torque_nm, g->worst_stress_pa / 1e6, g->worst_power_w);
-    fprintf(out, "  external torque: accepted +-%.4g N m (the formats carry +-%.4g for any waveform); "
-                 "per N m, l1 gains: angle %.4g rad, speed %.4g rad/s, torque %.4g N m, stress %.4g "
-                 "MPa, film %.4g N m; rigid-body hold %.3g 1/s%s\n",
-            g->ext_torque_max_nm, g->ext_capacity_nm, g->ext_l1[GEN_EXT_ANGLE],
-            g->ext_l1[GEN_EXT_SPEED], g->ext_l1[GEN_EXT_TORQUE], g->ext_l1[GEN_EXT_STRESS] / 1e6,
-            g->ext_l1[GEN_EXT_INPUT], g->hold_rate_per_s,
-            g->hold_applied ? "" : " (the absolute damping is faster: not applied)");
+    if (!g->ext_l1_finite) {
+        fprintf(out, "  external torque: accepted +-%.4g N m; a mode without damping: no range is carried "
+                     "for every waveform (a saturation is flagged)\n",
+                g->ext_torque_max_nm);
+    } else {
+        fprintf(out, "  external torque: accepted +-%.4g N m (the formats carry +-%.4g for any waveform); "
+                     "per N m, l1 gains: angle %.4g rad, speed %.4g rad/s, torque %.4g N m, stress "
+                     "%.4g MPa, film %.4g N m; rigid-body hold %.3g 1/s%s\n",
+                g->ext_torque_max_nm, g->ext_capacity_nm, g->ext_l1[GEN_EXT_ANGLE],
+                g->ext_l1[GEN_EXT_SPEED], g->ext_l1[GEN_EXT_TORQUE], g->ext_l1[GEN_EXT_STRESS] / 1e6,
+                g->ext_l1[GEN_EXT_INPUT], g->hold_rate_per_s,
+                g->hold_applied ? "" : " (the absolute damping is faster: not applied)");
+    }
     fprintf(out, "  Q formats: state %d, input %d, angle %d, speed %d, torque %d, stress %d, "
                  "pq %d, bd %d, gas %d, eta %d, temp %d\n",
             g->q_state, g->q_input, g->q_angle, g->q_speed, g->q_torque, g->q_stress, g->q_pq,

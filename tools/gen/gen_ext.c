@@ -23,7 +23,7 @@
 #define EXT_NZ (CD_SSM_MAX_Z + 2)           /* modal states, ring speed, relative angle */
 #define EXT_NA (EXT_NZ + 1)                 /* augmented with the held input */
 #define EXT_ROWS (CD_SSM_MAX_Z + 3 * CD_MAX_MASS + CD_MAX_CONN + 8)
-#define EXT_MAX_STEPS 4000000L              /* 200 s at 50 us: the sum's cap */
+#define EXT_MAX_STEPS 2000000L              /* 100 s at 50 us: the sum's cap */
 #define EXT_WINDOW 2000L                    /* convergence test every so many steps */
 #define EXT_TOL 1e-7                        /* relative tail at which the sum stops */
 
@@ -269,7 +269,10 @@ static int impulse_l1(ext_work *w, double dt)
             for (i = 0; i < x->rows; ++i) {
                 double ratio = last[i] > 0.0 ? win[i] / last[i] : 0.0;
                 l1[i] += win[i];
-                if (win[i] > 0.0 && (ratio >= 0.999 || win[i] * ratio / (1.0 - ratio) > EXT_TOL * l1[i])) {
+                /* (a window below 1e-13 of the sum is done whatever its
+                 * ratio: the rounding floor, subnormal states included) */
+                if (win[i] > 1e-13 * l1[i] &&
+                    (ratio >= 0.999 || win[i] * ratio / (1.0 - ratio) > EXT_TOL * l1[i])) {
                     done = 0;
                 }
                 last[i] = win[i];
@@ -319,4 +322,40 @@ int gen_ext_envelope(cd_gen *g, const double *link_c, int n_c, cd_err *err)
     }
     free(w);
     return 0;
+}
+
+void gen_hold_rigid(const cd_engine *e, const cd_gen_options *opt, cd_gen *g)
+{
+    double f_low_hz = sqrt(g->ssm.w2[1]) / (2.0 * CD_PI); /* the first elastic mode */
+    if (e->n_cyl > 0) {
+        f_low_hz = fmin(f_low_hz, 0.5 * e->speed_min_rpm / 60.0); /* order 0.5 */
+    }
+    if (opt->ext_amp_nm > 0.0 && opt->ext_freq_hz > 0.0) {
+        f_low_hz = fmin(f_low_hz, opt->ext_freq_hz); /* a shaker */
+    }
+    g->hold_rate_per_s = 2.0 * CD_PI * f_low_hz / CD_GEN_HOLD_RATIO;
+    g->hold_applied = ssm_hold_rigid(&g->ssm, g->hold_rate_per_s);
+}
+
+double gen_ext_capacity(const cd_gen *g, double heat_paths_w)
+{
+    const double fs = 2147483647.0;
+    const double full[GEN_EXT_N] = {0.0, ldexp(fs, -g->q_angle), ldexp(fs, -g->q_speed),
+                                    ldexp(fs, -g->q_torque), ldexp(fs, -g->q_stress),
+                                    ldexp(fs, -g->q_input)};
+    const double worst[GEN_EXT_N] = {0.0, g->worst_angle_rad, g->worst_speed_rad_per_s,
+                                     g->worst_torque_nm, g->worst_stress_pa, g->worst_input_nm};
+    /* the heat balance's sum holds the film's power and both heat paths */
+    const double film_w = ldexp(fs, -g->q_power) - heat_paths_w;
+    double cap = full[GEN_EXT_INPUT]; /* the torque itself is held in q_input */
+    int k;
+    for (k = GEN_EXT_ANGLE; k < GEN_EXT_N; ++k) {
+        if (g->ext_l1[k] > 0.0) {
+            cap = fmin(cap, fmax(full[k] - worst[k], 0.0) / g->ext_l1[k]);
+        }
+    }
+    if (g->ext_l1_power > 0.0) {
+        cap = fmin(cap, fmax(sqrt(fmax(film_w, 0.0)) - sqrt(g->worst_power_w), 0.0) / g->ext_l1_power);
+    }
+    return cap;
 }

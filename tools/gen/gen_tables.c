@@ -312,24 +312,6 @@ static int build_shaft(const cd_engine *e, const cd_gen_options *opt, cd_gen *g,
     return 0;
 }
 
-/* The modal hold on the rigid-body block (tools/FORMAT.md, the external
- * torque): the shaft's mean speed relaxes to the measured one with a
- * corner CD_GEN_HOLD_RATIO below the lowest frequency the model carries:
- * order 0.5 at the lowest speed, a shaker's frequency, the first elastic
- * mode. */
-static void hold_rigid(const cd_engine *e, const cd_gen_options *opt, cd_gen *g)
-{
-    double f_low_hz = sqrt(g->ssm.w2[1]) / (2.0 * CD_PI);
-    if (e->n_cyl > 0) {
-        f_low_hz = fmin(f_low_hz, 0.5 * e->speed_min_rpm / 60.0);
-    }
-    if (opt->ext_amp_nm > 0.0 && opt->ext_freq_hz > 0.0) {
-        f_low_hz = fmin(f_low_hz, opt->ext_freq_hz);
-    }
-    g->hold_rate_per_s = 2.0 * CD_PI * f_low_hz / CD_GEN_HOLD_RATIO;
-    g->hold_applied = ssm_hold_rigid(&g->ssm, g->hold_rate_per_s);
-}
-
 /* The real modal form of the shaft, its modes kept to twice the
  * excitation band unless the options say otherwise. */
 static int build_modes(const cd_engine *e, const cd_gen_options *opt, cd_gen *g,
@@ -368,7 +350,7 @@ static int build_modes(const cd_engine *e, const cd_gen_options *opt, cd_gen *g,
     if (g->ssm.n_state > CD_TABLE_MAX_STATE) {
         return cd_err_set(err, e->path, 0, "", "too many retained states for the core");
     }
-    hold_rigid(e, opt, g);
+    gen_hold_rigid(e, opt, g);
     return 0;
 }
 
@@ -483,36 +465,14 @@ static double heat_paths_w(const cd_gen *g)
 
 /* The range a signal of kind k (GEN_EXT_*) needs for the external
  * torque's whole accepted range on top of the engine's steady worst case
- * worst: any waveform of |T| <= ext_torque_max_nm, its mean included,
- * reaches at most the l1 gain times that. */
+ * worst (any waveform of |T| <= ext_torque_max_nm, its mean included,
+ * reaches at most the l1 gain times that), at most CD_GEN_EXT_BITS
+ * coarser than the engine's own sizing (beyond, the range narrows) unless
+ * a shaker's amplitude needs more: the range asked for is carried. */
 static double ext_need(const cd_gen *g, double worst, int k)
 {
-    return worst + g->ext_l1[k] * g->ext_torque_max_nm;
-}
-
-/* The largest |T| the formats carry for every waveform on top of the
- * engine's steady worst case: per format (full scale - worst) / l1. */
-static double ext_capacity(const cd_gen *g)
-{
-    const double fs = 2147483647.0;
-    const double full[GEN_EXT_N] = {0.0, ldexp(fs, -g->q_angle), ldexp(fs, -g->q_speed),
-                                    ldexp(fs, -g->q_torque), ldexp(fs, -g->q_stress),
-                                    ldexp(fs, -g->q_input)};
-    const double worst[GEN_EXT_N] = {0.0, g->worst_angle_rad, g->worst_speed_rad_per_s,
-                                     g->worst_torque_nm, g->worst_stress_pa, g->worst_input_nm};
-    /* the heat balance's sum: the film's power and both heat paths */
-    const double film_w = ldexp(fs, -g->q_power) - heat_paths_w(g);
-    double cap = full[GEN_EXT_INPUT]; /* the torque itself is held in q_input */
-    int k;
-    for (k = GEN_EXT_ANGLE; k < GEN_EXT_N; ++k) {
-        if (g->ext_l1[k] > 0.0) {
-            cap = fmin(cap, fmax(full[k] - worst[k], 0.0) / g->ext_l1[k]);
-        }
-    }
-    if (g->ext_l1_power > 0.0) {
-        cap = fmin(cap, fmax(sqrt(fmax(film_w, 0.0)) - sqrt(g->worst_power_w), 0.0) / g->ext_l1_power);
-    }
-    return cap;
+    return fmin(worst + g->ext_l1[k] * g->ext_torque_max_nm,
+                fmax(ldexp(CD_GEN_MARGIN * worst, CD_GEN_EXT_BITS), worst + g->ext_l1[k] * g->ext_shaker_nm));
 }
 
 /* The formats of the shaft's arrays and signals: constants fill their
@@ -593,8 +553,9 @@ static void table_formats(cd_gen *g)
          * sizing always meets: beyond, the accepted range narrows */
         double film_w = sqrt(g->worst_power_w) + g->ext_l1_power * g->ext_torque_max_nm;
         int q_min = 1 + g->q_temp + CD_TEMP_EXTRA_BITS - g->q_heat;
-        g->q_power = q_signal(g, fmax(CD_GEN_MARGIN * (g->worst_power_w + heat_paths_w(g)),
-                                      film_w * film_w + heat_paths_w(g)),
+        double steady_w = CD_GEN_MARGIN * (g->worst_power_w + heat_paths_w(g));
+        g->q_power = q_signal(g, fmax(steady_w, fmin(film_w * film_w + heat_paths_w(g),
+                                                     ldexp(steady_w, CD_GEN_EXT_BITS))),
                               GEN_F_q_power);
         g->q_power = g->q_power < q_min ? q_min : g->q_power;
     }
@@ -624,6 +585,7 @@ int gen_build(const cd_engine *e, const cd_gen_options *opt, cd_gen *g, cd_err *
      * CD_GEN_MARGIN times the largest cylinder torque, 4.5 x the rated
      * torque of the reference), carried by every format below */
     g->ext_torque_max_nm = CD_GEN_MARGIN * g->worst_input_nm;
+    g->ext_shaker_nm = opt->ext_amp_nm;
     scale_blocks(g, g->ext_torque_max_nm);
     housing_film(g);
 
@@ -643,9 +605,10 @@ int gen_build(const cd_engine *e, const cd_gen_options *opt, cd_gen *g, cd_err *
      * torque inside it saturates; without a finite l1 norm (a mode with
      * no damping) no range is carried for every waveform, and the range
      * stays (the saturation flag tells) */
-    g->ext_capacity_nm = g->ext_l1_finite ? ext_capacity(g) : 0.0;
+    g->ext_capacity_nm = g->ext_l1_finite ? gen_ext_capacity(g, heat_paths_w(g)) : 0.0;
     if (g->ext_l1_finite && g->ext_capacity_nm < g->ext_torque_max_nm) {
-        g->ext_torque_max_nm = g->ext_capacity_nm;
+        /* never below a shaker's amplitude: its sine is in the worst case */
+        g->ext_torque_max_nm = fmax(g->ext_capacity_nm, g->ext_shaker_nm);
     }
     if (gen_health_tables(e, opt, g, err) != 0) {
         return -1;

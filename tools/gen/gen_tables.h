@@ -22,6 +22,7 @@
 #define CD_GEN_MARGIN 4.0        /* signal head-room over the steady worst case */
 #define CD_GEN_OVERSPEED 1.25    /* speed clamp over speed_max */
 #define CD_GEN_HOLD_RATIO 100.0  /* lowest carried frequency over the rigid-body hold's corner */
+#define CD_GEN_EXT_BITS 6        /* a format coarsens for the external torque by at most this */
 
 typedef struct {
     double keep_hz;              /* < 0: default (2 x the top excitation frequency); 0: keep all */
@@ -152,6 +153,7 @@ typedef struct {
     double ext_l1[GEN_EXT_N];
     double ext_l1_power;
     double ext_capacity_nm;      /* the largest range the formats carry (before the choice) */
+    double ext_shaker_nm;        /* a shaker's amplitude (cd_gen_options), carried whatever it costs */
 
     /* Q formats (fractional bits): int q_time, q_pq, ... (CD_Q_FIELDS) */
 #define GEN_Q_MEMBER(f) int f;
@@ -251,6 +253,21 @@ int gen_worst_case(const cd_engine *e, const cd_gen_options *opt, cd_gen *g,
  * the worst case and before the blocks are scaled): the l1 gains of
  * cd_gen, for the film coefficients link_c[0 .. n_c). */
 int gen_ext_envelope(cd_gen *g, const double *link_c, int n_c, cd_err *err);
+
+/* The modal hold on the rigid-body block (gen_ext.c; gen_build's part,
+ * right after the modal model): the shaft's mean speed relaxes to the
+ * measured one at hold_rate_per_s = 2 pi f_low / CD_GEN_HOLD_RATIO, f_low
+ * the lowest frequency the model carries (order 0.5 at speed_min_rpm, a
+ * shaker's frequency, the first elastic mode), unless the absolute
+ * damping relaxes it faster already (tools/FORMAT.md, the external
+ * torque; ssm_hold_rigid). */
+void gen_hold_rigid(const cd_engine *e, const cd_gen_options *opt, cd_gen *g);
+
+/* The largest |T| of external torque that the formats of g carry for
+ * every waveform on top of the engine's steady worst case: per format
+ * (full scale - worst) / l1 gain; for the heat balance's power, whose sum
+ * also holds heat_paths_w, (sqrt(room) - sqrt(P_worst)) / ext_l1_power. */
+double gen_ext_capacity(const cd_gen *g, double heat_paths_w);
 
 /* Write DIR/cd_NAME.h and DIR/cd_NAME.c atomically (temporary files then
  * rename): either both new files are there or the old ones are untouched.
