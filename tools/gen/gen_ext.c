@@ -359,3 +359,19 @@ double gen_ext_capacity(const cd_gen *g, double heat_paths_w)
     }
     return cap;
 }
+
+double gen_heat_paths_w(const cd_gen *g)
+{
+    double ha = 0.0;
+    int i;
+    for (i = 0; i < CD_GEN_N_CONV; ++i) {
+        ha = fmax(ha, fabs(g->conv_w_per_k[i]));
+    }
+    return (ha + g->engine_conductance_w_per_k) * (g->temp_max_degc - g->temp_min_degc);
+}
+
+double gen_ext_need(const cd_gen *g, double worst, int k)
+{
+    return fmin(worst + g->ext_l1[k] * g->ext_torque_max_nm,
+                fmax(ldexp(CD_GEN_MARGIN * worst, CD_GEN_EXT_BITS), worst + g->ext_l1[k] * g->ext_shaker_nm));
+}

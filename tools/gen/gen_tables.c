@@ -455,29 +455,9 @@ static void common_sum(int *q_a, int q_x, int *q_b, int q_u)
     *q_b = sum - q_u;
 }
 
-/* The largest heat flow of the two paths: (hA + G) times the widest
- * difference the temperature clamps allow. */
-static double heat_paths_w(const cd_gen *g)
-{
-    return (max_abs(g->conv_w_per_k, CD_GEN_N_CONV) + g->engine_conductance_w_per_k) *
-           (g->temp_max_degc - g->temp_min_degc);
-}
-
-/* The range a signal of kind k (GEN_EXT_*) needs for the external
- * torque's whole accepted range on top of the engine's steady worst case
- * worst (any waveform of |T| <= ext_torque_max_nm, its mean included,
- * reaches at most the l1 gain times that), at most CD_GEN_EXT_BITS
- * coarser than the engine's own sizing (beyond, the range narrows) unless
- * a shaker's amplitude needs more: the range asked for is carried. */
-static double ext_need(const cd_gen *g, double worst, int k)
-{
-    return fmin(worst + g->ext_l1[k] * g->ext_torque_max_nm,
-                fmax(ldexp(CD_GEN_MARGIN * worst, CD_GEN_EXT_BITS), worst + g->ext_l1[k] * g->ext_shaker_nm));
-}
-
 /* The formats of the shaft's arrays and signals: constants fill their
  * int32; signals keep CD_GEN_MARGIN head-room over the worst case, and
- * carry the external torque's accepted range on top of it (ext_need). */
+ * carry the external torque's accepted range on top of it (gen_ext_need). */
 static void shaft_formats(cd_gen *g)
 {
     const cd_ssm *s = &g->ssm;
@@ -492,7 +472,7 @@ static void shaft_formats(cd_gen *g)
      * margin over its largest order), the external torque's range and the
      * film torque it drives on top of the engine's */
     g->q_input = q_signal(g, fmax(fmax(CD_GEN_MARGIN * g->worst_input_nm, g->cyl_input_peak_nm),
-                                  ext_need(g, g->worst_input_nm, GEN_EXT_INPUT)),
+                                  gen_ext_need(g, g->worst_input_nm, GEN_EXT_INPUT)),
                           GEN_F_q_input);
     g->q_ca = q_fit(max_abs_2d(s->ca, s->n_dof, s->n_state, CD_SSM_MAX_Z));
     g->q_cs = q_fit(max_abs_2d(s->cs, s->n_dof, s->n_state, CD_SSM_MAX_Z));
@@ -501,19 +481,19 @@ static void shaft_formats(cd_gen *g)
     common_sum(&g->q_cs, g->q_state, &g->q_cs_h, g->q_input);
     g->q_da = q_fit(max_abs(s->da, s->n_dof * s->n_in));
     g->q_ds = q_fit(max_abs(s->ds, s->n_dof * s->n_in));
-    g->q_angle = q_fit(fmax(CD_GEN_MARGIN * g->worst_angle_rad, ext_need(g, g->worst_angle_rad, GEN_EXT_ANGLE)));
+    g->q_angle = q_fit(fmax(CD_GEN_MARGIN * g->worst_angle_rad, gen_ext_need(g, g->worst_angle_rad, GEN_EXT_ANGLE)));
     g->q_speed = q_signal(g, fmax(CD_GEN_MARGIN * g->worst_speed_rad_per_s,
-                                  ext_need(g, g->worst_speed_rad_per_s, GEN_EXT_SPEED)),
+                                  gen_ext_need(g, g->worst_speed_rad_per_s, GEN_EXT_SPEED)),
                           GEN_F_q_speed);
     g->q_k = q_fit(max_abs(g->section_k, g->n_section));
-    g->q_torque = q_fit(fmax(CD_GEN_MARGIN * g->worst_torque_nm, ext_need(g, g->worst_torque_nm, GEN_EXT_TORQUE)));
+    g->q_torque = q_fit(fmax(CD_GEN_MARGIN * g->worst_torque_nm, gen_ext_need(g, g->worst_torque_nm, GEN_EXT_TORQUE)));
     g->q_stress_per_torque = q_fit(max_abs(g->stress_per_torque, g->n_section)); /* >= the nominal */
     g->q_mean_gain = q_fit(fmax(max_abs(&g->mean_gain[0][0], CD_MAX_CONN * CD_MAX_CYL),
                                 max_abs(g->mean_gain_sum, g->n_section)));
     /* the over-stress limit is held in the stresses' format: it must fit
      * as well as the stresses (a shaft without stress data has none) */
     g->q_stress = q_fit(fmax(fmax(CD_GEN_MARGIN * g->worst_stress_pa, g->stress_limit_pa),
-                             ext_need(g, g->worst_stress_pa, GEN_EXT_STRESS)));
+                             gen_ext_need(g, g->worst_stress_pa, GEN_EXT_STRESS)));
     /* the core adds the ring's step / J to it in this format */
     g->q_gain = q_fit(fabs(g->housing_speed_gain) + fabs(g->ring_step_per_inertia));
 }
@@ -553,8 +533,8 @@ static void table_formats(cd_gen *g)
          * sizing always meets: beyond, the accepted range narrows */
         double film_w = sqrt(g->worst_power_w) + g->ext_l1_power * g->ext_torque_max_nm;
         int q_min = 1 + g->q_temp + CD_TEMP_EXTRA_BITS - g->q_heat;
-        double steady_w = CD_GEN_MARGIN * (g->worst_power_w + heat_paths_w(g));
-        g->q_power = q_signal(g, fmax(steady_w, fmin(film_w * film_w + heat_paths_w(g),
+        double steady_w = CD_GEN_MARGIN * (g->worst_power_w + gen_heat_paths_w(g));
+        g->q_power = q_signal(g, fmax(steady_w, fmin(film_w * film_w + gen_heat_paths_w(g),
                                                      ldexp(steady_w, CD_GEN_EXT_BITS))),
                               GEN_F_q_power);
         g->q_power = g->q_power < q_min ? q_min : g->q_power;
@@ -605,7 +585,7 @@ int gen_build(const cd_engine *e, const cd_gen_options *opt, cd_gen *g, cd_err *
      * torque inside it saturates; without a finite l1 norm (a mode with
      * no damping) no range is carried for every waveform, and the range
      * stays (the saturation flag tells) */
-    g->ext_capacity_nm = g->ext_l1_finite ? gen_ext_capacity(g, heat_paths_w(g)) : 0.0;
+    g->ext_capacity_nm = g->ext_l1_finite ? gen_ext_capacity(g, gen_heat_paths_w(g)) : 0.0;
     if (g->ext_l1_finite && g->ext_capacity_nm < g->ext_torque_max_nm) {
         /* never below a shaker's amplitude: its sine is in the worst case */
         g->ext_torque_max_nm = fmax(g->ext_capacity_nm, g->ext_shaker_nm);

@@ -269,6 +269,18 @@ void gen_hold_rigid(const cd_engine *e, const cd_gen_options *opt, cd_gen *g);
  * also holds heat_paths_w, (sqrt(room) - sqrt(P_worst)) / ext_l1_power. */
 double gen_ext_capacity(const cd_gen *g, double heat_paths_w);
 
+/* The range a signal of kind k (GEN_EXT_*) needs for the external
+ * torque's whole accepted range on top of the engine's steady worst case
+ * worst (any waveform of |T| <= ext_torque_max_nm, its mean included,
+ * reaches at most the l1 gain times that), at most CD_GEN_EXT_BITS
+ * coarser than CD_GEN_MARGIN worst (beyond, the range narrows) unless a
+ * shaker's amplitude needs more: the amplitude asked for is carried. */
+double gen_ext_need(const cd_gen *g, double worst, int k);
+
+/* The largest heat flow of the oil's two paths: (hA + G) times the widest
+ * difference the temperature clamps allow. */
+double gen_heat_paths_w(const cd_gen *g);
+
 /* Write DIR/cd_NAME.h and DIR/cd_NAME.c atomically (temporary files then
  * rename): either both new files are there or the old ones are untouched.
  * generator (e.g. "crankdamp 0.1.0") is named in the files' first line.
