@@ -4,9 +4,11 @@
  * the engine's own excitation, and a saturation beyond it is flagged.
  *
  *  - The generator's l1 gains (tools/gen/gen_ext.c: a matrix exponential of
- *    the shaft coupled to the ring) against the double core's own impulse
- *    response (its step: the Pade film solve, the film torque one step
- *    late), summed here, the oil frozen at either end of the table.
+ *    the shaft coupled to the ring, summed with a modal bound of the tail)
+ *    against the double core's own impulse response (its step: the Pade
+ *    film solve, the film torque one step late), summed here over 2 s, the
+ *    oil frozen at either end of the table: the generator's is not below
+ *    the core's, and at most 2 % above.
  *  - The l1-extremal input: T sign(h(K - k)) of the row of each format
  *    that reaches furthest (the sign of its impulse response, reversed),
  *    which drives that row to T sum |h| at step K (Dahleh and Diaz-Bobillo,
@@ -168,7 +170,9 @@ static void test_l1_gains_against_core(void **state)
         rel = w[k].l1 / g->ext_l1[k] - 1.0;
         print_message("l1 gain per N m, %-11s: core %.5g, generator %.5g (%+.2f %%)\n", kind_name[k],
                       w[k].l1, g->ext_l1[k], 100.0 * rel);
-        assert_true(fabs(rel) < 0.02);
+        /* the generator's is an upper bound (within 1 %) of the exact
+         * discretisation's; the core's step differs from that slightly */
+        assert_true(rel < 0.005 && rel > -0.02);
     }
     free(h[0]);
     free(h[1]);

@@ -12,7 +12,10 @@
  * speed and the relative angle, the film c (v_h - w_r) closed around them
  * at a frozen coefficient (both ends of the table: the worst of the two),
  * discretised exactly with the input held over the step (the matrix
- * exponential of the augmented system), and summed to convergence.
+ * exponential of the augmented system), summed step by step until a bound
+ * of the rest from the modes of the discrete system is below EXT_TAIL of
+ * the sum, and that bound added: an upper bound of the norm, at most
+ * EXT_TAIL above it.
  */
 #include "gen_tables.h"
 
@@ -20,12 +23,20 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* LAPACK (Debian liblapack): eigenvectors, LU factors and solve. */
+extern void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda,
+                   double *wr, double *wi, double *vl, const int *ldvl, double *vr, const int *ldvr,
+                   double *work, const int *lwork, int *info);
+extern void dgetrf_(const int *m, const int *n, double *a, const int *lda, int *ipiv, int *info);
+extern void dgetrs_(const char *trans, const int *n, const int *nrhs, const double *a,
+                    const int *lda, const int *ipiv, double *b, const int *ldb, int *info);
+
 #define EXT_NZ (CD_SSM_MAX_Z + 2)           /* modal states, ring speed, relative angle */
 #define EXT_NA (EXT_NZ + 1)                 /* augmented with the held input */
 #define EXT_ROWS (CD_SSM_MAX_Z + 3 * CD_MAX_MASS + CD_MAX_CONN + 8)
 #define EXT_MAX_STEPS 2000000L              /* 100 s at 50 us: the sum's cap */
-#define EXT_WINDOW 2000L                    /* convergence test every so many steps */
-#define EXT_TOL 1e-7                        /* relative tail at which the sum stops */
+#define EXT_WINDOW 500L                     /* the tail's bound every so many steps */
+#define EXT_TAIL 0.01                       /* a row stops when its tail's bound is below this of its sum */
 
 /* the kinds of output rows, each a shared format of the core */
 enum {
@@ -50,6 +61,10 @@ typedef struct {
     double p[EXT_NA * EXT_NA], term[EXT_NA * EXT_NA], t2[EXT_NA * EXT_NA];
     double m[EXT_NA * EXT_NA], e[EXT_NA * EXT_NA];
     double phi[EXT_NZ * EXT_NZ], z[EXT_NZ], zn[EXT_NZ];
+    /* the modes of phi (modal_setup) */
+    double lu[EXT_NZ * EXT_NZ], vr[EXT_NZ * EXT_NZ], wr[EXT_NZ], wi[EXT_NZ], rho[EXT_NZ];
+    double work[8 * EXT_NZ], cv[EXT_ROWS * EXT_NZ], wv[EXT_NZ];
+    int pair[EXT_NZ], ipiv[EXT_NZ];
 } ext_work;
 
 /* exp(m) of an n x n row-major matrix by scaling and squaring with a
@@ -225,26 +240,113 @@ static void discretise(ext_work *w, double dt, double *phi, double *gam)
     }
 }
 
+/* The tail's bound from the modes of phi: phi = V L V^-1 with L in real
+ * blocks (dgeev: a real eigenvalue, or a pair alpha +- i beta as the
+ * scaled rotation [alpha beta; -beta alpha] of norm rho).  From the state
+ * z every later output of row i is sum over the blocks of (C V)_i,b L_b^j
+ * (V^-1 z)_b, so sum_j |y_i| <= sum_b |(C V)_i,b| |(V^-1 z)_b| / (1 - rho_b)
+ * (Cauchy-Schwarz per block): a bound, tight for a real mode, within pi/2
+ * for a lightly damped pair.  Returns 0 when the modes are known. */
+static int modal_setup(ext_work *w)
+{
+    const ext_sys *x = &w->x;
+    const int n = x->nz;
+    int lwork = 8 * EXT_NZ, info, i, j, l;
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < n; ++j) {
+            w->lu[i + j * n] = w->phi[i * n + j];
+        }
+    }
+    dgeev_("N", "V", &n, w->lu, &n, w->wr, w->wi, NULL, &n, w->vr, &n, w->work, &lwork, &info);
+    if (info != 0) {
+        return -1;
+    }
+    for (j = 0; j < n; ++j) {
+        w->rho[j] = hypot(w->wr[j], w->wi[j]);
+        w->pair[j] = w->wi[j] > 0.0 && j + 1 < n ? 1 : (w->wi[j] < 0.0 ? -1 : 0);
+    }
+    for (i = 0; i < x->rows; ++i) {
+        for (j = 0; j < n; ++j) {
+            double acc = 0.0;
+            for (l = 0; l < n; ++l) {
+                acc += x->c[i * EXT_NZ + l] * w->vr[l + j * n];
+            }
+            w->cv[i * EXT_NZ + j] = acc;
+        }
+    }
+    memcpy(w->lu, w->vr, (size_t)(n * n) * sizeof *w->lu);
+    dgetrf_(&n, &n, w->lu, &n, w->ipiv, &info);
+    return info == 0 ? 0 : -1;
+}
+
+/* V^-1 z into w->wv. */
+static void modal_coords(ext_work *w, const double *z)
+{
+    const int n = w->x.nz, one = 1;
+    int info;
+    memcpy(w->wv, z, (size_t)n * sizeof *z);
+    dgetrs_("N", &n, &one, w->lu, &n, w->ipiv, w->wv, &n, &info);
+}
+
+/* The bound of sum_j |y_i| from the state whose modal coordinates are in
+ * w->wv (INFINITY: a mode without decay that the row sees beyond the
+ * rounding of its sum so far, sum). */
+static double tail_bound(const ext_work *w, int i, double sum)
+{
+    const int n = w->x.nz;
+    double t = 0.0, still = 0.0;
+    int j;
+    for (j = 0; j < n; ++j) {
+        double cv, wv, term;
+        if (w->pair[j] < 0) {
+            continue; /* the pair's second column: with its first */
+        }
+        cv = w->pair[j] ? hypot(w->cv[i * EXT_NZ + j], w->cv[i * EXT_NZ + j + 1]) : fabs(w->cv[i * EXT_NZ + j]);
+        wv = w->pair[j] ? hypot(w->wv[j], w->wv[j + 1]) : fabs(w->wv[j]);
+        term = cv * wv;
+        if (w->rho[j] < 1.0) {
+            t += term / (1.0 - w->rho[j]);
+        } else {
+            still += term;
+        }
+    }
+    /* a mode without decay at the rounding level of the row's sum so far
+     * is one the input does not excite: the integrator of the damper's
+     * relative angle (its share is the integral of the film torque, the
+     * ring's final momentum, 0); even summed over EXT_MAX_STEPS it stays
+     * below 1e-6 of the sum */
+    return still > 1e-12 * sum ? INFINITY : t;
+}
+
 /* sum_k |h_k| of every output row of x into l1 (k = 0: the step of the
- * impulse, outputs at its end as the core reads them).  Returns 0, or -1
- * when the sum has not converged within EXT_MAX_STEPS (a mode without
- * damping: the l1 norm is infinite). */
+ * impulse, outputs at its end as the core reads them): summed exactly
+ * until the modal bound of the rest (tail_bound) is below EXT_TAIL of the
+ * sum, which it then adds, so that l1 is an upper bound at most EXT_TAIL
+ * above the norm.  Returns 0, or -1 for a row that sees a mode without
+ * decay (the l1 norm is infinite) or no bound within EXT_MAX_STEPS. */
 static int impulse_l1(ext_work *w, double dt)
 {
     const ext_sys *x = &w->x;
     double *phi = w->phi, *z = w->z, *zn = w->zn, *l1 = w->l1;
-    double win[EXT_ROWS] = {0}, last[EXT_ROWS] = {0};
     const int n = x->nz;
+    int active[EXT_ROWS], n_active = x->rows;
     long k;
     int i, j;
     discretise(w, dt, phi, z);
+    if (modal_setup(w) != 0) {
+        return -1;
+    }
     for (i = 0; i < x->rows; ++i) {
         l1[i] = 0.0;
+        active[i] = 1;
     }
-    for (k = 0; k < EXT_MAX_STEPS; ++k) {
+    for (k = 0; k < EXT_MAX_STEPS && n_active > 0; ++k) {
         for (i = 0; i < x->rows; ++i) {
             double y = k == 0 ? x->d[i] : 0.0;
             const double *cr = x->c + i * EXT_NZ;
+            if (!active[i]) {
+                continue;
+            }
             if (x->kind[i] == K_STATE) {
                 y = z[x->index[i]];
             } else {
@@ -252,7 +354,7 @@ static int impulse_l1(ext_work *w, double dt)
                     y += cr[j] * z[j];
                 }
             }
-            win[i] += fabs(y);
+            l1[i] += fabs(y);
         }
         for (i = 0; i < n; ++i) {
             double acc = 0.0;
@@ -263,27 +365,21 @@ static int impulse_l1(ext_work *w, double dt)
         }
         memcpy(z, zn, (size_t)n * sizeof *z);
         if ((k + 1) % EXT_WINDOW == 0) {
-            /* converged when every row's tail, estimated from the decay of
-             * its last two windows, is below EXT_TOL of its sum */
-            int done = k + 1 >= 2 * EXT_WINDOW;
+            modal_coords(w, z);
             for (i = 0; i < x->rows; ++i) {
-                double ratio = last[i] > 0.0 ? win[i] / last[i] : 0.0;
-                l1[i] += win[i];
-                /* (a window below 1e-13 of the sum is done whatever its
-                 * ratio: the rounding floor, subnormal states included) */
-                if (win[i] > 1e-13 * l1[i] &&
-                    (ratio >= 0.999 || win[i] * ratio / (1.0 - ratio) > EXT_TOL * l1[i])) {
-                    done = 0;
+                double t = active[i] ? tail_bound(w, i, l1[i]) : 0.0;
+                if (isinf(t)) {
+                    return -1;
                 }
-                last[i] = win[i];
-                win[i] = 0.0;
-            }
-            if (done) {
-                return 0;
+                if (active[i] && t <= EXT_TAIL * l1[i]) {
+                    l1[i] += t;
+                    active[i] = 0;
+                    --n_active;
+                }
             }
         }
     }
-    return -1;
+    return n_active == 0 ? 0 : -1;
 }
 
 int gen_ext_envelope(cd_gen *g, const double *link_c, int n_c, cd_err *err)
