@@ -133,6 +133,27 @@ static double *add_row(ext_sys *x, int kind, int index, double d)
     return r;
 }
 
+/* The ring's rows of x (ns shaft states, then the ring's speed and the
+ * relative angle; h the housing's mass, tf the film torque's row and dfe
+ * its feed-through at the film coefficient c). */
+static void ring_rows(ext_sys *x, int ns, int h, double c, const double *tf, double dfe)
+{
+    const double *rah = x->c + (ns + 2 * h) * EXT_NZ; /* the housing's angle */
+    double *rr = add_row(x, K_SPEED, -1, 0.0);         /* ring speed */
+    double *rv = add_row(x, K_SPEED, -2, dfe / c);     /* relative speed */
+    double *rf = add_row(x, K_INPUT, -1, dfe);         /* film torque */
+    double *rl = add_row(x, K_ANGLE, -2, 0.0);         /* relative angle */
+    double *rg = add_row(x, K_ANGLE, -1, x->d[ns + 2 * h]); /* ring angle */
+    int j;
+    rr[ns] = 1.0;
+    rl[ns + 1] = 1.0;
+    for (j = 0; j < x->nz; ++j) {
+        rv[j] = tf[j] / c;
+        rf[j] = tf[j];
+        rg[j] = rah[j] - (j == ns + 1 ? 1.0 : 0.0);
+    }
+}
+
 /* The coupled model at the film coefficient c (0: no ring). */
 static void coupled_model(const cd_gen *g, double c, ext_sys *x)
 {
@@ -201,19 +222,7 @@ static void coupled_model(const cd_gen *g, double c, ext_sys *x)
         }
     }
     if (ring) {
-        const double *rah = x->c + (ns + 2 * h) * EXT_NZ;
-        double *rr = add_row(x, K_SPEED, -1, 0.0);        /* ring speed */
-        double *rv = add_row(x, K_SPEED, -2, dfe / c);    /* relative speed */
-        double *rf = add_row(x, K_INPUT, -1, dfe);        /* film torque */
-        double *rl = add_row(x, K_ANGLE, -2, 0.0);        /* relative angle */
-        double *rg = add_row(x, K_ANGLE, -1, x->d[ns + 2 * h]); /* ring angle */
-        rr[ns] = 1.0;
-        rl[ns + 1] = 1.0;
-        for (j = 0; j < x->nz; ++j) {
-            rv[j] = tf[j] / c;
-            rf[j] = tf[j];
-            rg[j] = rah[j] - (j == ns + 1 ? 1.0 : 0.0);
-        }
+        ring_rows(x, ns, h, c, tf, dfe);
     }
 }
 
