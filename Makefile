@@ -300,6 +300,7 @@ fuzz: deps-fuzz
 # gcovr.  Figures, not a test.
 COV_FOLDERS := tools/io tools/physics tools/gen tools/cli tools
 coverage: deps-coverage
+	@mkdir -p $(BUILD)
 	@find $(BUILD)/obj/coverage -name '*.gcda' -delete 2>/dev/null || true
 	@$(MAKE) --no-print-directory -j$(JOBS) VARIANT=coverage tests \
 	  $(foreach t,$(FUZZ_TARGETS),$(BUILD)/obj/coverage/fuzz/replay_$(t)) > $(BUILD)/coverage-build.txt 2>&1 || \
