@@ -70,6 +70,13 @@ static void test_refusals(void **state)
         /* sim: the torque's three fields, --duty alone, its two seconds, a cylinder of the engine */
         {"sim " R70 " --torque crank1:100 --seconds 0.01", 2,
          "crankdamp sim: --torque: expected MASS:AMP_NM:FREQ_HZ, got 'crank1:100'\n"},
+        {"sim " R70 " --torque :100:5 --seconds 0.01", 2, "crankdamp sim: --torque: expected MASS:AMP_NM:FREQ_HZ, got ':100:5'\n"},
+        {"sim " R70 " --torque crank1::5 --seconds 0.01", 2,
+         "crankdamp sim: --torque: expected MASS:AMP_NM:FREQ_HZ, got 'crank1::5'\n"},
+        {"sim " R70 " --torque crank1:abc:5 --seconds 0.01", 2,
+         "crankdamp sim: --torque: expected MASS:AMP_NM:FREQ_HZ, got 'crank1:abc:5'\n"},
+        {"sim " R70 " --torque crank1:100:5x --seconds 0.01", 2,
+         "crankdamp sim: --torque: expected MASS:AMP_NM:FREQ_HZ, got 'crank1:100:5x'\n"},
         {"sim " R70 " --duty tests/data/fatigue_duty.csv --rpm 1000 --seconds 3", 2,
          "crankdamp sim: --duty: takes its speeds and loads from the CSV: no --rpm, --load, --torque or --out "
          "with it\n"},
