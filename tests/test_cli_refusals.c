@@ -5,6 +5,7 @@
  * usage line; "FILE: field: message"), and nothing on stdout.  And every
  * command that writes its result to stdout fails with 1 on a full disk
  * (/dev/full), naming stdout, instead of exiting 0 with the result lost.
+ * And --torque's mass given by its index is the mass of that name.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -17,6 +18,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+
+#include "support_core.h"
 
 #define DIR_T "build/test_cli_refusals"
 
@@ -160,11 +163,42 @@ static void test_stdout_full(void **state)
     }
 }
 
+/* --torque MASS:AMP_NM takes a mass by name or by its 0-based index in
+ * the description (the loader's order): the same sweep either way; the
+ * ring's index and one past the last mass refused as the names are. */
+static void test_torque_by_index(void **state)
+{
+    static char by_name[1 << 16];
+    cd_engine *e = sc_load_engine(R70);
+    char args[256];
+    int crank1, ring = e->damper.ring, k;
+    (void)state;
+    for (crank1 = 0; crank1 < e->n_mass && strcmp(e->mass[crank1].name, "crank1") != 0; ++crank1) {
+    }
+    assert_true(crank1 < e->n_mass && e->damper.present);
+    assert_int_equal(run("sweep " R70 " --torque crank1:150 --rpm 1500:1550:25 --load 1"), 0);
+    memcpy(by_name, out_buf, sizeof by_name);
+    assert_true(strlen(by_name) > 100u);
+    snprintf(args, sizeof args, "sweep " R70 " --torque %d:150 --rpm 1500:1550:25 --load 1", crank1);
+    assert_int_equal(run(args), 0);
+    assert_string_equal(out_buf, by_name);
+    for (k = 0; k < 2; ++k) {
+        char want[128];
+        const int idx = k == 0 ? ring : e->n_mass;
+        snprintf(args, sizeof args, "sweep " R70 " --torque %d:150 --rpm 1500:1550:25 --load 1", idx);
+        snprintf(want, sizeof want, "crankdamp sweep: --torque: no shaft mass '%d' in " R70 "\n", idx);
+        assert_int_equal(run(args), 2);
+        assert_true(strncmp(err_buf, want, strlen(want)) == 0);
+    }
+    free(e);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_stdout_full),
+        cmocka_unit_test(test_torque_by_index),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
