@@ -40,11 +40,10 @@ void gen_memory_destroy(void *p)
     if (m == NULL) {
         return;
     }
-    switch (m->num) {
+    switch (m->num) { /* one of the three: gen_memory_create refuses others */
     case CD_NUM_DOUBLE: gen_memory_destroy_f64(m->tables); break;
     case CD_NUM_FLOAT: gen_memory_destroy_f32(m->tables); break;
-    case CD_NUM_FIXED: gen_memory_destroy_q31(m->tables); break;
-    default: break;
+    default: gen_memory_destroy_q31(m->tables); break;
     }
     free(m);
 }
