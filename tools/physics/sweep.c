@@ -224,15 +224,44 @@ static double load_at(const sweep *s, double rpm)
     return s->o.load >= 0.0 ? s->o.load : engine_schedule_load(s->e, rpm);
 }
 
-/* x = A^-1 U and y = A^-1 e_h for every order at rpm. */
+/* x = A^-1 U and y = A^-1 e_h of order k at w by the banded elimination
+ * with pivoting (the DOFs permuted). */
+static int solve_pivoted(sweep *s, int k, double w, int tq, cd_err *err)
+{
+    const int n = s->shaft.n;
+    solve_scratch *a = &s->scratch;
+    double complex *x = s->x[k], *y = s->y[k];
+    int i;
+    for (i = 0; i < n; ++i) {
+        double complex u = s->r->torque_in[k][s->perm[i]];
+        a->b1r[i] = creal(u);
+        a->b1i[i] = cimag(u);
+        a->b2r[i] = s->perm[i] == s->h ? 1.0 : 0.0;
+        a->b2i[i] = 0.0;
+    }
+    if (tq >= 0) {
+        a->b1r[s->iperm[tq]] += s->o.torque_amp_nm;
+    }
+    if (sweep_solve2(s, w, a) != 0) {
+        return cd_err_set(err, s->e->path, 0, "", "sweep: dynamic stiffness singular at %g rpm, order %g",
+                          s->r->speed_rpm, 0.5 * (double)(k + 1));
+    }
+    for (i = 0; i < n; ++i) {
+        x[s->perm[i]] = a->b1r[i] + I * a->b1i[i];
+        y[s->perm[i]] = a->b2r[i] + I * a->b2i[i];
+    }
+    return 0;
+}
+
+/* x = A^-1 U and y = A^-1 e_h for every order at rpm: two orders at a time
+ * along the shaft's tree (sweep_solve_tree2), an order it flags (and every
+ * order of a shaft that is not a tree) by the pivoting elimination. */
 static int solve_speed(sweep *s, double rpm, cd_err *err)
 {
     const cd_engine *e = s->e;
     const cd_model *m = &s->shaft;
-    const int n = m->n;
     double omega = rpm * 2.0 * CD_PI / 60.0, load = load_at(s, rpm);
-    solve_scratch *a = &s->scratch;
-    int c, k, i, tq = s->o.torque_mass >= 0 ? s->iperm[m->dof_of_mass[s->o.torque_mass]] : -1;
+    int c, k, tq = s->o.torque_mass >= 0 ? m->dof_of_mass[s->o.torque_mass] : -1;
     cd_response *r = s->r;
 
     r->speed_rpm = rpm;
@@ -244,26 +273,19 @@ static int solve_speed(sweep *s, double rpm, cd_err *err)
     if (response_torques(e, m, r, err) != 0) {
         return -1;
     }
-    for (k = 0; k < r->n_orders; ++k) {
-        double w = 0.5 * (double)(k + 1) * omega;
-        double complex *x = s->x[k], *y = s->y[k];
-        for (i = 0; i < n; ++i) {
-            double complex u = r->torque_in[k][s->perm[i]];
-            a->b1r[i] = creal(u);
-            a->b1i[i] = cimag(u);
-            a->b2r[i] = s->perm[i] == s->h ? 1.0 : 0.0;
-            a->b2i[i] = 0.0;
+    for (k = 0; k < r->n_orders; k += 2) {
+        const int k1 = k + 1 < r->n_orders ? k + 1 : k;
+        double w0 = 0.5 * (double)(k + 1) * omega, w1 = 0.5 * (double)(k1 + 1) * omega;
+        double complex dx[CD_MAX_MASS], dy[CD_MAX_MASS];
+        int bad = 3;
+        if (s->tree) {
+            bad = sweep_solve_tree2(s, w0, w1, r->torque_in[k], r->torque_in[k1], tq,
+                                    s->o.torque_amp_nm, s->x[k], s->y[k],
+                                    k1 != k ? s->x[k1] : dx, k1 != k ? s->y[k1] : dy);
         }
-        if (tq >= 0) {
-            a->b1r[tq] += s->o.torque_amp_nm;
-        }
-        if (sweep_solve2(s, w, a) != 0) {
-            return cd_err_set(err, e->path, 0, "", "sweep: dynamic stiffness singular at %g rpm, order %g",
-                              rpm, 0.5 * (double)(k + 1));
-        }
-        for (i = 0; i < n; ++i) {
-            x[s->perm[i]] = a->b1r[i] + I * a->b1i[i];
-            y[s->perm[i]] = a->b2r[i] + I * a->b2i[i];
+        if (((bad & 1) && solve_pivoted(s, k, w0, tq, err) != 0) ||
+            (k1 != k && (bad & 2) && solve_pivoted(s, k1, w1, tq, err) != 0)) {
+            return -1;
         }
     }
     s->speed_rpm = rpm;

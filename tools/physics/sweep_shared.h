@@ -41,6 +41,15 @@ struct sweep_s {
     double kp[CD_MAX_MASS * CD_MAX_MASS], cp[CD_MAX_MASS * CD_MAX_MASS], jp[CD_MAX_MASS];
     int lo[CD_MAX_MASS], hi0[CD_MAX_MASS]; /* first and last column of row i's entries */
     int band_lo, band_up;                  /* the widest reach below and above the diagonal */
+    /* the shaft as a tree (sweep_solve.c: sweep_solve_tree2): its DOFs in
+     * an elimination order, leaves first, each with its parent (-1: a
+     * root), the diagonal of K, C, J and the entries of K and C to the
+     * parent; tree = 0 when the shaft's graph has a loop or K, C are not
+     * symmetric (then only the banded elimination) */
+    int tree;
+    int t_dof[CD_MAX_MASS], t_par[CD_MAX_MASS]; /* t_par: a place in t_dof */
+    double t_kd[CD_MAX_MASS], t_cd[CD_MAX_MASS], t_jd[CD_MAX_MASS];
+    double t_ko[CD_MAX_MASS], t_co[CD_MAX_MASS];
     int ring;                /* ring mass, -1 without a damper */
     double j_ring_kgm2, c_ring_abs_nms_per_rad;
     double a_pas, b_k, shear_cold_m3;
@@ -70,6 +79,18 @@ void sweep_shaft_pattern(sweep *s);
  * right-hand sides in a (overwritten by X): -1 when singular
  * (sweep_solve.c). */
 int sweep_solve2(const sweep *s, double w, solve_scratch *a);
+/* The two orders k0, k0 + 1 at w0, w1 (k0 + 1 < n_orders: the second
+ * lane's results dropped) for both right-hand sides, U (the torque phasors
+ * u0, u1 at the shaft's DOFs, and amp_nm at DOF tq, -1 none) and e_h, by
+ * the elimination along the tree without pivoting, the two orders in a
+ * pair of lanes, into x0, y0, x1, y1 (the shaft's DOFs).  Returns a bit
+ * per order (1: k0, 2: k0 + 1) whose elimination met a multiplier above
+ * SWEEP_TREE_LMAX (or not finite): that order is to be solved again with
+ * pivoting (sweep_solve2); its results here are not to be used. */
+#define SWEEP_TREE_LMAX 1e3
+int sweep_solve_tree2(const sweep *s, double w0, double w1, const double complex *u0,
+                      const double complex *u1, int tq, double amp_nm, double complex *x0,
+                      double complex *y0, double complex *x1, double complex *y1);
 
 /* The real signals of the series za and zb (NULL: 0) sampled at the
  * SWEEP_N_SYNTH angles 4 pi n / N by one inverse FFT, into re and im in

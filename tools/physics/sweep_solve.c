@@ -2,6 +2,7 @@
  * its dynamic stiffness and the banded elimination with partial pivoting
  * (see sweep.h; internal: sweep_shared.h) */
 #include "sweep_shared.h"
+#include "sweep_lanes.h"
 
 #include <math.h>
 
@@ -178,6 +179,176 @@ static int bfs_order(const sweep *s, int start, int *order)
     return order[n - 1];
 }
 
+/* The shaft's elimination tree (s->tree and the t_ fields, see
+ * sweep_shared.h): leaves removed one by one, each a child of its one
+ * neighbour left (none: a root); a loop leaves no leaf, and then, or with
+ * K or C not symmetric, s->tree = 0. */
+static void tree_order(sweep *s)
+{
+    const cd_model *m = &s->shaft;
+    const int n = m->n;
+    int deg[CD_MAX_MASS], gone[CD_MAX_MASS], place[CD_MAX_MASS], nt, i, j;
+#define LINKED(a, b) (m->k_nm_per_rad[(a) * n + (b)] != 0.0 || m->c_nms_per_rad[(a) * n + (b)] != 0.0)
+    s->tree = 0;
+    for (i = 0; i < n; ++i) {
+        deg[i] = 0;
+        gone[i] = 0;
+        for (j = 0; j < n; ++j) {
+            if (m->k_nm_per_rad[i * n + j] != m->k_nm_per_rad[j * n + i] ||
+                m->c_nms_per_rad[i * n + j] != m->c_nms_per_rad[j * n + i]) {
+                return;
+            }
+            deg[i] += j != i && LINKED(i, j);
+        }
+    }
+    for (nt = 0; nt < n; ++nt) {
+        int leaf = -1;
+        for (i = 0; i < n && leaf < 0; ++i) {
+            leaf = !gone[i] && deg[i] <= 1 ? i : -1;
+        }
+        if (leaf < 0) {
+            return; /* a loop */
+        }
+        gone[leaf] = 1;
+        place[leaf] = nt;
+        s->t_dof[nt] = leaf;
+        s->t_par[nt] = -1;
+        for (j = 0; j < n; ++j) {
+            if (!gone[j] && LINKED(leaf, j)) {
+                s->t_par[nt] = j; /* a DOF for now, its place below */
+                --deg[j];
+            }
+        }
+    }
+#undef LINKED
+    for (nt = 0; nt < n; ++nt) {
+        const int d = s->t_dof[nt], p = s->t_par[nt];
+        s->t_kd[nt] = m->k_nm_per_rad[d * n + d];
+        s->t_cd[nt] = m->c_nms_per_rad[d * n + d];
+        s->t_jd[nt] = m->j_kgm2[d];
+        s->t_ko[nt] = p >= 0 ? m->k_nm_per_rad[d * n + p] : 0.0;
+        s->t_co[nt] = p >= 0 ? m->c_nms_per_rad[d * n + p] : 0.0;
+    }
+    for (nt = 0; nt < n; ++nt) {
+        s->t_par[nt] = s->t_par[nt] >= 0 ? place[s->t_par[nt]] : -1;
+    }
+    s->tree = 1;
+}
+
+/* A lane pair from two doubles */
+static sweep_lane lane2(double a, double b)
+{
+    sweep_lane v;
+    double t[SWEEP_LANES];
+    t[0] = a;
+#if SWEEP_LANES == 2
+    t[1] = b;
+#else
+    (void)b;
+#endif
+    LANE_LOAD(v, t);
+    return v;
+}
+
+#if SWEEP_LANES == 2
+/* Along the tree, both orders in the lanes of each value: forward, each
+ * place's pivot d (its children's updates in) kept as its reciprocal r,
+ * the multiplier l = a_pj r into the parent's diagonal and right-hand
+ * sides; back, x_j = r b_j - l x_p.  Without pivoting: the backward error
+ * is that of the factors, |L| |U| <= (1 + LMAX) |A| entrywise when every
+ * multiplier is at most LMAX (Higham, Accuracy and Stability of Numerical
+ * Algorithms, 2nd ed., 9.3), so an order whose elimination needs a larger
+ * one is flagged for the pivoting solve. */
+int sweep_solve_tree2(const sweep *s, double w0, double w1, const double complex *u0,
+                      const double complex *u1, int tq, double amp_nm, double complex *x0,
+                      double complex *y0, double complex *x1, double complex *y1)
+{
+    const int n = s->shaft.n;
+    sweep_lane dr[CD_MAX_MASS], di[CD_MAX_MASS], b1r[CD_MAX_MASS], b1i[CD_MAX_MASS];
+    sweep_lane b2r[CD_MAX_MASS], b2i[CD_MAX_MASS], rr[CD_MAX_MASS], ri[CD_MAX_MASS];
+    sweep_lane lr[CD_MAX_MASS], li[CD_MAX_MASS], m2[CD_MAX_MASS];
+    sweep_lane w = lane2(w0, w1), w2 = w * w, zero = w - w;
+    int j, bad = 0;
+    for (j = 0; j < n; ++j) {
+        const int d = s->t_dof[j];
+        double ur0 = creal(u0[d]), ui0 = cimag(u0[d]), ur1 = creal(u1[d]), ui1 = cimag(u1[d]);
+        if (d == tq) {
+            ur0 += amp_nm;
+            ur1 += amp_nm;
+        }
+        dr[j] = s->t_kd[j] - w2 * s->t_jd[j];
+        di[j] = w * s->t_cd[j];
+        b1r[j] = lane2(ur0, ur1);
+        b1i[j] = lane2(ui0, ui1);
+        b2r[j] = zero + (d == s->h ? 1.0 : 0.0);
+        b2i[j] = zero;
+    }
+    for (j = 0; j < n; ++j) {
+        const int p = s->t_par[j];
+        sweep_lane inv = 1.0 / (dr[j] * dr[j] + di[j] * di[j]), ar, ai;
+        rr[j] = dr[j] * inv;
+        ri[j] = -(di[j] * inv);
+        if (p < 0) {
+            /* a root: only a pivot that is not finite flagged (0 x it) */
+            m2[j] = (rr[j] * rr[j] + ri[j] * ri[j]) * 0.0;
+            lr[j] = li[j] = zero;
+            continue;
+        }
+        ar = zero + s->t_ko[j];
+        ai = w * s->t_co[j];
+        lr[j] = ar * rr[j] - ai * ri[j];
+        li[j] = ar * ri[j] + ai * rr[j];
+        m2[j] = lr[j] * lr[j] + li[j] * li[j];
+        dr[p] = dr[p] - (lr[j] * ar - li[j] * ai);
+        di[p] = di[p] - (lr[j] * ai + li[j] * ar);
+        b1r[p] = b1r[p] - (lr[j] * b1r[j] - li[j] * b1i[j]);
+        b1i[p] = b1i[p] - (lr[j] * b1i[j] + li[j] * b1r[j]);
+        b2r[p] = b2r[p] - (lr[j] * b2r[j] - li[j] * b2i[j]);
+        b2i[p] = b2i[p] - (lr[j] * b2i[j] + li[j] * b2r[j]);
+    }
+    for (j = n - 1; j >= 0; --j) {
+        const int p = s->t_par[j], d = s->t_dof[j];
+        sweep_lane xr = rr[j] * b1r[j] - ri[j] * b1i[j], xi = rr[j] * b1i[j] + ri[j] * b1r[j];
+        sweep_lane yr = rr[j] * b2r[j] - ri[j] * b2i[j], yi = rr[j] * b2i[j] + ri[j] * b2r[j];
+        double a[2], b[2], c[2], e[2], f[2];
+        if (p >= 0) {
+            xr = xr - (lr[j] * b1r[p] - li[j] * b1i[p]);
+            xi = xi - (lr[j] * b1i[p] + li[j] * b1r[p]);
+            yr = yr - (lr[j] * b2r[p] - li[j] * b2i[p]);
+            yi = yi - (lr[j] * b2i[p] + li[j] * b2r[p]);
+        }
+        /* the solution replaces the right-hand side, for the children */
+        b1r[j] = xr;
+        b1i[j] = xi;
+        b2r[j] = yr;
+        b2i[j] = yi;
+        LANE_STORE(a, xr);
+        LANE_STORE(b, xi);
+        LANE_STORE(c, yr);
+        LANE_STORE(e, yi);
+        LANE_STORE(f, m2[j]);
+        x0[d] = a[0] + I * b[0];
+        y0[d] = c[0] + I * e[0];
+        x1[d] = a[1] + I * b[1];
+        y1[d] = c[1] + I * e[1];
+        /* |l|^2 above LMAX^2, or NAN */
+        bad |= !(f[0] <= SWEEP_TREE_LMAX * SWEEP_TREE_LMAX) ? 1 : 0;
+        bad |= !(f[1] <= SWEEP_TREE_LMAX * SWEEP_TREE_LMAX) ? 2 : 0;
+    }
+    return bad;
+}
+#else
+/* Without the vector extension: every order by the pivoting solve. */
+int sweep_solve_tree2(const sweep *s, double w0, double w1, const double complex *u0,
+                      const double complex *u1, int tq, double amp_nm, double complex *x0,
+                      double complex *y0, double complex *x1, double complex *y1)
+{
+    (void)s; (void)w0; (void)w1; (void)u0; (void)u1; (void)tq; (void)amp_nm;
+    (void)x0; (void)y0; (void)x1; (void)y1;
+    return 3;
+}
+#endif
+
 /* The permuted matrices and the columns of each row's entries. */
 void sweep_shaft_pattern(sweep *s)
 {
@@ -208,5 +379,6 @@ void sweep_shaft_pattern(sweep *s)
         s->band_lo = i - s->lo[i] > s->band_lo ? i - s->lo[i] : s->band_lo;
         s->band_up = s->hi0[i] - i > s->band_up ? s->hi0[i] - i : s->band_up;
     }
+    tree_order(s);
 }
 

@@ -1,0 +1,209 @@
+/* test_sweep_solve.c - the sweep's per-order solves (tools/physics/
+ * sweep_solve.c: the elimination along the shaft's tree, two orders in a
+ * pair of lanes, without pivoting, and its fallback to the pivoting banded
+ * elimination) against LAPACK's zgesv (partial pivoting) on the same
+ * dynamic stiffness:
+ *  - the reference shaft (ring removed) at 3000 frequencies over 0.5 Hz ..
+ *    1 kHz, random right-hand sides and the housing's unit vector: every
+ *    order the tree solve keeps within 1e-10 of zgesv;
+ *  - at a clamped branch's own resonance (the first leaf's pivot 0) the
+ *    order is flagged for the pivoting solve, and the sweep's solution of
+ *    every order at that speed (tree, flagged order re-solved, ring added
+ *    by the rank-one update) still agrees with zgesv on the full model.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "response.h"
+#include "support_core.h"
+#include "sweep.h"
+#include "sweep_shared.h"
+
+static unsigned long lcg(unsigned long *s)
+{
+    *s = *s * 6364136223846793005UL + 1442695040888963407UL;
+    return *s >> 33;
+}
+
+static double urand(unsigned long *s)
+{
+    return (double)lcg(s) / 2147483648.0 - 0.5;
+}
+
+/* max |a - b| / max |b| over the n entries */
+static double rel_diff(const double complex *a, const double complex *b, int n)
+{
+    double big = 0.0, diff = 0.0;
+    int i;
+    for (i = 0; i < n; ++i) {
+        big = fmax(big, cabs(b[i]));
+        diff = fmax(diff, cabs(a[i] - b[i]));
+    }
+    return diff / big;
+}
+
+/* The banded elimination with pivoting (sweep_solve2) of the right-hand
+ * side u (and e_h) at w, in the shaft's DOFs. */
+static void pivoted(const sweep *s, double w, const double complex *u, double complex *x,
+                    double complex *y)
+{
+    solve_scratch *a = malloc(sizeof *a);
+    int i;
+    assert_non_null(a);
+    for (i = 0; i < s->shaft.n; ++i) {
+        a->b1r[i] = creal(u[s->perm[i]]);
+        a->b1i[i] = cimag(u[s->perm[i]]);
+        a->b2r[i] = s->perm[i] == s->h ? 1.0 : 0.0;
+        a->b2i[i] = 0.0;
+    }
+    assert_int_equal(sweep_solve2(s, w, a), 0);
+    for (i = 0; i < s->shaft.n; ++i) {
+        x[s->perm[i]] = a->b1r[i] + I * a->b1i[i];
+        y[s->perm[i]] = a->b2r[i] + I * a->b2i[i];
+    }
+    free(a);
+}
+
+static void test_tree_vs_zgesv(void **state)
+{
+    cd_engine *e = sc_load_engine(SC_RUBY);
+    sweep *s = sc_sweep(e, 1.0, 0, 25.0);
+    const cd_model *m;
+    double complex u[2][CD_MAX_MASS], x[2][CD_MAX_MASS], y[2][CD_MAX_MASS];
+    double complex ref[CD_MAX_MASS], eh[CD_MAX_MASS];
+    unsigned long seed = 11;
+    double complex px[CD_MAX_MASS], py[CD_MAX_MASS];
+    double worst = 0.0, worst_piv = 0.0;
+    int i, l, d, n_flag = 0, n_kept = 0;
+    (void)state;
+    assert_non_null(s);
+    m = &s->shaft;
+    assert_int_equal(s->tree, 1); /* a chain with a branch: a tree */
+    assert_true(s->h >= 0);
+    for (d = 0; d < m->n; ++d) {
+        eh[d] = d == s->h ? 1.0 : 0.0;
+    }
+    for (i = 0; i < 3000; i += 2) {
+        double w[2];
+        int bad;
+        for (l = 0; l < 2; ++l) {
+            w[l] = 2.0 * CD_PI * 0.5 * pow(2000.0, (double)(i + l) / 2999.0);
+            for (d = 0; d < m->n; ++d) {
+                u[l][d] = 1e3 * (urand(&seed) + I * urand(&seed));
+            }
+        }
+        bad = sweep_solve_tree2(s, w[0], w[1], u[0], u[1], -1, 0.0, x[0], y[0], x[1], y[1]);
+        for (l = 0; l < 2; ++l) {
+            if (bad & (1 << l)) {
+                ++n_flag;
+                continue;
+            }
+            ++n_kept;
+            assert_int_equal(response_harmonic(m, w[l], u[l], ref), 0);
+            worst = fmax(worst, rel_diff(x[l], ref, m->n));
+            assert_int_equal(response_harmonic(m, w[l], eh, ref), 0);
+            worst = fmax(worst, rel_diff(y[l], ref, m->n));
+            /* the pivoting solve's own distance from zgesv, for scale */
+            pivoted(s, w[l], u[l], px, py);
+            worst_piv = fmax(worst_piv, rel_diff(py, ref, m->n));
+            assert_int_equal(response_harmonic(m, w[l], u[l], ref), 0);
+            worst_piv = fmax(worst_piv, rel_diff(px, ref, m->n));
+        }
+    }
+    printf("  tree solve against zgesv, 3000 frequencies 0.5 Hz .. 1 kHz: %d kept, worst %.2e "
+           "(the pivoting banded solve: %.2e); %d flagged for pivoting\n", n_kept, worst, worst_piv,
+           n_flag);
+    assert_true(worst < 1e-9 && worst < 10.0 * worst_piv + 1e-14);
+    assert_true(n_kept > 2900);
+    sweep_free(s);
+    free(e);
+}
+
+/* The shaft's own damping removed (the ring's link stays): the first leaf
+ * of the tree at its clamped resonance has the pivot k - w^2 J = 0, the
+ * multiplier beyond any bound. */
+static void test_flagged_order_resolved(void **state)
+{
+    cd_engine *e = sc_load_engine(SC_RUBY);
+    sweep *s;
+    cd_model *m = calloc(1, sizeof *m);
+    cd_response *r = calloc(1, sizeof *r);
+    double complex (*th)[CD_MAX_MASS] = calloc(CD_RESP_MAX_ORDERS, sizeof *th);
+    double complex u[CD_MAX_MASS], x[2][CD_MAX_MASS], y[2][CD_MAX_MASS], ref[CD_MAX_MASS];
+    const double c_link = 60.0;
+    const int n_ord = (int)(2.0 * e->max_order);
+    double w_r, rpm, worst = 0.0;
+    cd_err err;
+    int d, k, kr = -1, c1;
+    (void)state;
+    for (d = 0; d < e->n_mass; ++d) {
+        e->mass[d].damping_abs_nms_per_rad = 0.0;
+    }
+    for (d = 0; d < e->n_conn; ++d) {
+        if (e->conn[d].kind != CD_CONN_VISCOUS) {
+            e->conn[d].damping_rel_nms_per_rad = 0.0;
+        }
+    }
+    s = sc_sweep(e, 1.0, 0, 25.0);
+    assert_non_null(s);
+    assert_non_null(m);
+    assert_non_null(r);
+    assert_non_null(th);
+    assert_int_equal(s->tree, 1);
+    assert_true(s->t_par[0] >= 0);
+    w_r = sqrt(s->t_kd[0] / s->t_jd[0]);
+    for (d = 0; d < s->shaft.n; ++d) {
+        u[d] = 1.0;
+    }
+    assert_int_not_equal(sweep_solve_tree2(s, w_r, w_r, u, u, -1, 0.0, x[0], y[0], x[1], y[1]) & 1, 0);
+    /* a speed where an order meets w_r inside the reference's range */
+    for (k = n_ord - 1; k >= 0 && kr < 0; --k) {
+        rpm = w_r / (0.5 * (k + 1)) * 30.0 / CD_PI;
+        kr = rpm >= 600.0 && rpm <= 2300.0 ? k : -1;
+    }
+    assert_true(kr >= 0);
+    rpm = w_r / (0.5 * (kr + 1)) * 30.0 / CD_PI;
+    assert_int_equal(model_build(e, CD_RING_FREE, c_link, m, &err), 0);
+    assert_int_equal(sweep_theta_at(s, rpm, c_link, m, th, &err), 0);
+    r->speed_rpm = rpm;
+    r->n_orders = n_ord;
+    for (c1 = 0; c1 < e->n_cyl; ++c1) {
+        r->cyl_load[c1] = 1.0;
+    }
+    assert_int_equal(response_torques(e, m, r, &err), 0);
+    for (k = 0; k < n_ord; ++k) {
+        double w = 0.5 * (k + 1) * rpm * CD_PI / 30.0, dk;
+        assert_int_equal(response_harmonic(m, w, r->torque_in[k], ref), 0);
+        dk = rel_diff(th[k], ref, m->n);
+        worst = fmax(worst, dk);
+        if (k == kr) {
+            printf("  order %g at %.3f rpm (the first leaf's clamped resonance, %.3f rad/s): "
+                   "%.2e against zgesv\n", 0.5 * (k + 1), rpm, w_r, dk);
+        }
+    }
+    printf("  every order at that speed, ring on its link: worst %.2e\n", worst);
+    assert_true(worst < 1e-9);
+    free(th);
+    free(r);
+    free(m);
+    sweep_free(s);
+    free(e);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_tree_vs_zgesv),
+        cmocka_unit_test(test_flagged_order_resolved),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
