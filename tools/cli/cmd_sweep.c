@@ -73,6 +73,7 @@ typedef struct {
     const cmd_opts *o;
     const sweep_opts *so;
     sweep *s;            /* this worker's own */
+    sweep_result *chunk_res; /* the results of one chunk (without x->res) */
     pthread_mutex_t *lock;
     int *next_chunk, *failed;
     cd_err err;
@@ -80,26 +81,23 @@ typedef struct {
 } worker;
 
 /* The CSV rows of chunk c, formed on the worker's thread (the text does not
- * depend on which one): into x->chunk_text[c]. */
-static int chunk_rows(run *x, int c)
+ * depend on which one) from the results r of its speeds: into
+ * x->chunk_text[c], in one block sized for the longest rows. */
+static int chunk_rows(run *x, int c, const sweep_result *r)
 {
-    FILE *m = open_memstream(&x->chunk_text[c], &x->chunk_len[c]);
-    int p, rc = 0;
-    if (m == NULL) {
+    const int p0 = c * SWEEP_CHUNK, p1 = p0 + SWEEP_CHUNK < x->n_pt ? p0 + SWEEP_CHUNK : x->n_pt;
+    char *buf = malloc((size_t)(p1 - p0) * sweep_out_row_max(x)), *q;
+    int p;
+    if (buf == NULL) {
         return -1;
     }
-    for (p = c * SWEEP_CHUNK; p < x->n_pt && p < (c + 1) * SWEEP_CHUNK; ++p) {
-        if (sweep_out_csv_row(x, &x->res[p], m) != 0) {
-            rc = -1;
-        }
+    q = buf;
+    for (p = p0; p < p1; ++p) {
+        q = sweep_out_csv_row(x, &r[p - p0], q);
     }
-    if (ferror(m)) {
-        rc = -1;
-    }
-    if (fclose(m) != 0) {
-        rc = -1;
-    }
-    return rc;
+    x->chunk_text[c] = buf;
+    x->chunk_len[c] = (size_t)(q - buf);
+    return 0;
 }
 
 static void *work(void *arg)
@@ -107,6 +105,7 @@ static void *work(void *arg)
     worker *w = arg;
     w->rc = 0;
     for (;;) {
+        sweep_result *r;
         int c, p;
         pthread_mutex_lock(w->lock);
         c = *w->failed ? -1 : (*w->next_chunk)++;
@@ -114,14 +113,19 @@ static void *work(void *arg)
         if (c < 0 || c * SWEEP_CHUNK >= w->x->n_pt) {
             break;
         }
+        /* the results of the chunk's speeds: every speed's with --criticals,
+         * else the worker's buffer of one chunk */
+        r = w->x->res != NULL ? w->x->res + c * SWEEP_CHUNK : w->chunk_res;
         sweep_restart(w->s);
         for (p = c * SWEEP_CHUNK; p < w->x->n_pt && p < (c + 1) * SWEEP_CHUNK; ++p) {
-            if (sweep_point(w->s, w->o->from + (double)p * w->o->step, &w->x->res[p], &w->err) != 0) {
+            sweep_result *rp = &r[p - c * SWEEP_CHUNK];
+            if (sweep_point(w->s, w->o->from + (double)p * w->o->step, rp, &w->err) != 0) {
                 w->rc = -1;
                 break;
             }
+            sweep_out_summary(w->x, rp, &w->x->sum[p]);
         }
-        if (w->rc == 0 && w->x->chunk_text != NULL && chunk_rows(w->x, c) != 0) {
+        if (w->rc == 0 && w->x->chunk_text != NULL && chunk_rows(w->x, c, r) != 0) {
             cd_err_set(&w->err, "", 0, "", "out of memory");
             w->rc = -1;
         }
@@ -197,7 +201,16 @@ static int solve_all(run *x, const cd_engine *e, const cmd_opts *o, const sweep_
         w[i].next_chunk = &next;
         w[i].failed = &failed;
         w[i].s = i == 0 ? s : sweep_new(e, so, &w[i].err);
-        if (w[i].s == NULL) {
+        w[i].chunk_res = x->res == NULL ? calloc(SWEEP_CHUNK, sizeof *w[i].chunk_res) : NULL;
+        if (w[i].s == NULL || (x->res == NULL && w[i].chunk_res == NULL)) {
+            if (i == 0) {
+                cd_err_set(err, "", 0, "", "out of memory");
+                pthread_mutex_destroy(&lock);
+                return -1;
+            }
+            if (w[i].s != NULL) {
+                sweep_free(w[i].s);
+            }
             nt = i; /* fewer workers: still correct */
             break;
         }
@@ -221,8 +234,11 @@ static int solve_all(run *x, const cd_engine *e, const cmd_opts *o, const sweep_
     if (rc == 0) {
         rc = run_workers(w, nt, work, err);
     }
-    for (i = 1; i < nt; ++i) {
-        sweep_free(w[i].s);
+    for (i = 0; i < nt; ++i) {
+        if (i > 0) {
+            sweep_free(w[i].s);
+        }
+        free(w[i].chunk_res);
     }
     pthread_mutex_destroy(&lock);
     return rc;
@@ -246,19 +262,23 @@ static int sweep_run(const cd_engine *e, const cmd_opts *o, const sweep_opts *so
     x.n_orders = so->n_orders;
     sweep_crank_ends(e, &x.nose, &x.fly);
     x.n_pt = (int)floor((o->to - o->from) / o->step + 1e-9) + 1;
-    x.res = calloc((size_t)x.n_pt, sizeof *x.res);
+    x.sum = calloc((size_t)x.n_pt, sizeof *x.sum);
     n_chunk = (x.n_pt + SWEEP_CHUNK - 1) / SWEEP_CHUNK;
-    if (!o->criticals) {
+    if (o->criticals) {
+        x.res = calloc((size_t)x.n_pt, sizeof *x.res);
+    } else {
         x.chunk_text = calloc((size_t)n_chunk, sizeof *x.chunk_text);
         x.chunk_len = calloc((size_t)n_chunk, sizeof *x.chunk_len);
     }
     s = sweep_new(e, so, &err);
+    /* the header, or the --criticals table */
     mem = open_memstream(&buf, &len);
     if (s == NULL) {
         cd_err_print(&err, stderr);
         goto done;
     }
-    if (x.res == NULL || mem == NULL || (!o->criticals && (x.chunk_text == NULL || x.chunk_len == NULL))) {
+    if (x.sum == NULL || mem == NULL || (o->criticals && x.res == NULL) ||
+        (!o->criticals && (x.chunk_text == NULL || x.chunk_len == NULL))) {
         fprintf(stderr, "crankdamp: out of memory\n");
         goto done;
     }
@@ -273,9 +293,6 @@ static int sweep_run(const cd_engine *e, const cmd_opts *o, const sweep_opts *so
         }
     } else {
         sweep_out_csv_header(&x, mem); /* then the rows the workers formed */
-        for (p = 0; p < n_chunk; ++p) {
-            fwrite(x.chunk_text[p], 1, x.chunk_len[p], mem);
-        }
     }
     if (fclose(mem) != 0) {
         mem = NULL;
@@ -287,7 +304,11 @@ static int sweep_run(const cd_engine *e, const cmd_opts *o, const sweep_opts *so
         goto done;
     }
     sweep_out_warnings(&x);
+    /* everything formed: only now written */
     fwrite(buf, 1, len, stdout);
+    for (p = 0; x.chunk_text != NULL && p < n_chunk; ++p) {
+        fwrite(x.chunk_text[p], 1, x.chunk_len[p], stdout);
+    }
     rc = CLI_EXIT_OK;
 done:
     if (mem != NULL) {
@@ -300,6 +321,7 @@ done:
     free(x.chunk_text);
     free(x.chunk_len);
     free(x.res);
+    free(x.sum);
     sweep_free(s);
     return rc;
 }

@@ -57,9 +57,30 @@ void sweep_out_csv_header(const run *x, FILE *f)
     fputc('\n', f);
 }
 
-/* a row's text: at most 4 numbers per mass and case, 5 per section, one
- * per order and 20 more, each within 32 characters with its comma */
-#define ROW_MAX (32 * (20 + 8 * CD_MAX_MASS + 10 * CD_MAX_CONN + CD_RESP_MAX_ORDERS))
+size_t sweep_out_row_max(const run *x)
+{
+    /* at most 4 numbers per mass and case, 5 per section, one per order and
+     * 20 more, each within 32 characters with its comma (sweep_fmt_g), and
+     * the three fixed-point numbers' room beyond that (%.3f, %.4f of a
+     * double: at most 309 digits before the point) */
+    const cd_engine *e = x->e;
+    return 32 * (size_t)(20 + 8 * e->n_mass + 10 * e->n_conn + x->n_orders) + 3 * 330 + 16;
+}
+
+void sweep_out_summary(const run *x, const sweep_result *r, sweep_summary *sm)
+{
+    int i;
+    sm->speed_rpm = r->speed_rpm;
+    sm->oil_temp_degc = r->oil_temp_degc;
+    sm->temp_clamped = r->temp_clamped;
+    for (i = 0; i < 1 + x->two; ++i) {
+        sm->nose_amp_rad[i] = r->angle_amp_rad[i][x->nose];
+        sm->max_stress_pa[i] = r->max_stress_pa[i];
+    }
+    for (i = 0; i < x->e->n_conn; ++i) {
+        sm->stress_amp_pa[i] = r->stress_amp_pa[0][i];
+    }
+}
 
 /* ",%.{prec}g" (lead: the comma) or "%.{prec}g" at p */
 static char *num(char *p, double v, int prec, int lead)
@@ -103,17 +124,12 @@ static char *row_case(const run *x, const sweep_result *r, int cs, char *p)
     return p;
 }
 
-/* The row of one speed, the text fprintf("%.6g" ...) would write, formed in
- * a buffer by sweep_fmt_g and written at once. */
-int sweep_out_csv_row(const run *x, const sweep_result *r, FILE *f)
+/* The row of one speed, the text fprintf("%.6g" ...) would write, formed at
+ * p by sweep_fmt_g. */
+char *sweep_out_csv_row(const run *x, const sweep_result *r, char *p)
 {
     const cd_engine *e = x->e;
-    char *buf = malloc(ROW_MAX), *p;
     int cs, k;
-    if (buf == NULL) {
-        return -1;
-    }
-    p = buf;
     p = num(p, r->speed_rpm, 6, 0);
     p = num(p, r->load, 4, 1);
     p = num(p, r->angle_amp_rad[0][x->nose], 6, 1);
@@ -144,9 +160,7 @@ int sweep_out_csv_row(const run *x, const sweep_result *r, FILE *f)
         p = num(p, r->housing_order_amp_rad[k], 6, 1);
     }
     *p++ = '\n';
-    fwrite(buf, 1, (size_t)(p - buf), f);
-    free(buf);
-    return 0;
+    return p;
 }
 
 /* Design warnings: never silent. */
@@ -157,12 +171,12 @@ void sweep_out_warnings(const run *x)
     if (x->two && e->oil.max_temp_degc > 0.0) {
         int n_over = 0, worst = 0, first = -1, last = -1;
         for (p = 0; p < x->n_pt; ++p) {
-            if (x->res[p].oil_temp_degc > e->oil.max_temp_degc) {
+            if (x->sum[p].oil_temp_degc > e->oil.max_temp_degc) {
                 ++n_over;
                 first = first < 0 ? p : first;
                 last = p;
             }
-            if (x->res[p].oil_temp_degc > x->res[worst].oil_temp_degc) {
+            if (x->sum[p].oil_temp_degc > x->sum[worst].oil_temp_degc) {
                 worst = p;
             }
         }
@@ -170,13 +184,13 @@ void sweep_out_warnings(const run *x)
             fprintf(stderr,
                     "%s: warning: steady oil temperature above the oil's limit max_temp_degc %g degC "
                     "at %d speeds between %g and %g rpm (highest %.1f degC at %g rpm)\n",
-                    e->path, e->oil.max_temp_degc, n_over, x->res[first].speed_rpm,
-                    x->res[last].speed_rpm, x->res[worst].oil_temp_degc, x->res[worst].speed_rpm);
+                    e->path, e->oil.max_temp_degc, n_over, x->sum[first].speed_rpm,
+                    x->sum[last].speed_rpm, x->sum[worst].oil_temp_degc, x->sum[worst].speed_rpm);
         }
         for (p = 0; p < x->n_pt; ++p) {
-            if (x->res[p].temp_clamped) {
+            if (x->sum[p].temp_clamped) {
                 fprintf(stderr, "%s: warning: no heat balance below %g degC at %g rpm (oil temperature clamped)\n",
-                        e->path, (double)CD_VISC_T_MAX_DEGC, x->res[p].speed_rpm);
+                        e->path, (double)CD_VISC_T_MAX_DEGC, x->sum[p].speed_rpm);
                 break;
             }
         }
@@ -190,14 +204,14 @@ void sweep_out_warnings(const run *x)
         const double k = e->conn[i].stress_factor;
         int n_over = 0, worst = -1, first = -1, last = -1;
         for (p = 0; p < x->n_pt; ++p) {
-            double s = x->res[p].stress_amp_pa[0][i] / k;
+            double s = x->sum[p].stress_amp_pa[i] / k;
             if (isnan(s) || !(s > e->material.allowable_stress_pa)) {
                 continue;
             }
             ++n_over;
             first = first < 0 ? p : first;
             last = p;
-            if (worst < 0 || s > x->res[worst].stress_amp_pa[0][i]) {
+            if (worst < 0 || s > x->sum[worst].stress_amp_pa[i]) {
                 worst = p;
             }
         }
@@ -207,9 +221,9 @@ void sweep_out_warnings(const run *x)
                     "allowable_stress_pa %.4g MPa%s at %d speeds between %g and %g rpm "
                     "(highest %.4g MPa at %g rpm)\n",
                     e->path, e->conn[i].name, e->material.allowable_stress_pa / 1e6,
-                    x->two ? " with the damper" : "", n_over, x->res[first].speed_rpm,
-                    x->res[last].speed_rpm, x->res[worst].stress_amp_pa[0][i] / k / 1e6,
-                    x->res[worst].speed_rpm);
+                    x->two ? " with the damper" : "", n_over, x->sum[first].speed_rpm,
+                    x->sum[last].speed_rpm, x->sum[worst].stress_amp_pa[i] / k / 1e6,
+                    x->sum[worst].speed_rpm);
         }
     }
 }
@@ -291,9 +305,9 @@ int sweep_out_plot(const run *x, const char *png)
     fprintf(mem, "set terminal pngcairo size 900,700\nset output \"@OUT@\"\nset grid\n"
                  "set multiplot layout 2,1\n$d << EOD\n");
     for (p = 0; p < x->n_pt; ++p) {
-        const sweep_result *r = &x->res[p];
-        fprintf(mem, "%g %g %g %g %g\n", r->speed_rpm, r->angle_amp_rad[0][x->nose],
-                r->max_stress_pa[0] / 1e6, x->two ? r->angle_amp_rad[1][x->nose] : NAN,
+        const sweep_summary *r = &x->sum[p];
+        fprintf(mem, "%g %g %g %g %g\n", r->speed_rpm, r->nose_amp_rad[0],
+                r->max_stress_pa[0] / 1e6, x->two ? r->nose_amp_rad[1] : NAN,
                 x->two ? r->max_stress_pa[1] / 1e6 : NAN);
     }
     fprintf(mem, "EOD\nset title \"%s: steady torsional response\" noenhanced\n"

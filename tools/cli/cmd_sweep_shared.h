@@ -16,21 +16,36 @@ typedef struct {
     int have_from, have_to, have_step, have_load, misfire, no_damper, criticals;
 } cmd_opts;
 
+/* What the warnings and the plot read of one speed's results. */
+typedef struct {
+    double speed_rpm, oil_temp_degc;
+    double nose_amp_rad[2], max_stress_pa[2];  /* with the ring, and without */
+    double stress_amp_pa[CD_MAX_CONN];         /* with the ring (the first case) */
+    int temp_clamped;
+} sweep_summary;
+
 typedef struct {
     const cd_engine *e;
     const cmd_opts *o;
     int n_pt, two, n_orders;
     int nose, fly;       /* the crank twist's masses (sweep_crank_ends) */
+    /* every speed's results with --criticals (else NULL: the workers keep
+     * one chunk's, cmd_sweep.c), and every speed's summary */
     sweep_result *res;
+    sweep_summary *sum;
     /* the CSV's rows of chunk c of the speeds (cmd_sweep.c: SWEEP_CHUNK),
      * formed by the worker that solved it; NULL: not formed (--criticals) */
     char **chunk_text;
     size_t *chunk_len;
 } run;
 
-/* The CSV's header line and the row of one speed (-1: out of memory). */
+/* The CSV's header line; the row of one speed written at p (room for
+ * sweep_out_row_max bytes), its end returned. */
 void sweep_out_csv_header(const run *x, FILE *f);
-int sweep_out_csv_row(const run *x, const sweep_result *r, FILE *f);
+size_t sweep_out_row_max(const run *x);
+char *sweep_out_csv_row(const run *x, const sweep_result *r, char *p);
+/* The summary of r. */
+void sweep_out_summary(const run *x, const sweep_result *r, sweep_summary *sm);
 
 /* printf("%.*g", prec, v) into out (32 bytes), the same text, faster
  * (cmd_sweep_fmt.c); returns its length. */

@@ -41,6 +41,8 @@ typedef struct {
     /* q, q^2, q^3 of the half order q = (k + 1) / 2 at k (0 past the last) */
     double q1[CD_RESP_MAX_ORDERS + SWEEP_PAD], q2[CD_RESP_MAX_ORDERS + SWEEP_PAD];
     double q3[CD_RESP_MAX_ORDERS + SWEEP_PAD];
+    int avx; /* non-zero: the hottest loops in AVX's four lanes (sweep_lanes.h), the same
+              * results; sweep_fft_init sets it where the processor has AVX */
 } sweep_fft;
 void sweep_fft_init(sweep_fft *f);
 void sweep_peak2(const sweep_fft *f, const double complex *za, const double complex *zb,

@@ -41,6 +41,11 @@ void sweep_fft_init(sweep_fft *f)
         }
         off += 3 * q;
     }
+#if SWEEP_AVX
+    f->avx = __builtin_cpu_supports("avx") ? 1 : 0;
+#else
+    f->avx = 0;
+#endif
     for (i = 0; i < NS; ++i) {
         f->hc[i] = cos(2.0 * CD_PI * (double)i / (double)NS);
         f->hs[i] = sin(2.0 * CD_PI * (double)i / (double)NS);
@@ -84,75 +89,6 @@ void sweep_series_pad(sweep_series *z, int n)
         LANE_STORE(im + (i), ti);                     \
     } while (0)
 
-/* The first stage (length NS) of the inverse transform when the spectrum's
- * middle half is zero (the orders fill less than a quarter: X[k] = 0 for
- * NS/4 <= k < 3 NS/4): of each butterfly's inputs a = X[k] and
- * d = X[k + 3 NS/4] only, its middle ones not even read; SWEEP_LANES
- * butterflies at a time (sweep_lanes.h). */
-static void stage_pruned(const sweep_fft *f, double *restrict re, double *restrict im)
-{
-    const int q = NS / 4;
-    const double *w1r = f->tw_re, *w1i = f->tw_im, *w2r = w1r + q, *w2i = w1i + q;
-    const double *w3r = w2r + q, *w3i = w2i + q;
-    int k;
-    for (k = 0; k < q; k += SWEEP_LANES) {
-        sweep_lane ar, ai, dr, di, y, tr, ti, w_r, w_i;
-        LANE_LOAD(ar, re + k);
-        LANE_LOAD(ai, im + k);
-        LANE_LOAD(dr, re + k + 3 * q);
-        LANE_LOAD(di, im + k + 3 * q);
-        y = ar + dr;
-        LANE_STORE(re + k, y);
-        y = ai + di;
-        LANE_STORE(im + k, y);
-        /* a - i d, a - d, a + i d */
-        TWIDDLE_STORE(k + q, ar + di, ai - dr, w1r + k, w1i + k);
-        TWIDDLE_STORE(k + 2 * q, ar - dr, ai - di, w2r + k, w2i + k);
-        TWIDDLE_STORE(k + 3 * q, ar - di, ai + dr, w3r + k, w3i + k);
-    }
-}
-
-/* One stage of length len >= 16 (the twiddles at tw_re + off), every
- * block; SWEEP_LANES butterflies at a time. */
-static void stage(const sweep_fft *f, double *restrict re, double *restrict im, int len, int off)
-{
-    const int q = len / 4;
-    const double *w1r = f->tw_re + off, *w1i = f->tw_im + off, *w2r = w1r + q, *w2i = w1i + q;
-    const double *w3r = w2r + q, *w3i = w2i + q;
-    int b0, k;
-    for (b0 = 0; b0 < NS; b0 += len) {
-        for (k = 0; k < q; k += SWEEP_LANES) {
-            const int i0 = b0 + k, i1 = i0 + q, i2 = i1 + q, i3 = i2 + q;
-            sweep_lane ar, ai, br, bi, cr, ci, dr, di, s0r, s0i, d0r, d0i, s1r, s1i, d1r, d1i;
-            sweep_lane y, tr, ti, w_r, w_i;
-            LANE_LOAD(ar, re + i0);
-            LANE_LOAD(ai, im + i0);
-            LANE_LOAD(br, re + i1);
-            LANE_LOAD(bi, im + i1);
-            LANE_LOAD(cr, re + i2);
-            LANE_LOAD(ci, im + i2);
-            LANE_LOAD(dr, re + i3);
-            LANE_LOAD(di, im + i3);
-            s0r = ar + cr;
-            s0i = ai + ci;
-            d0r = ar - cr;
-            d0i = ai - ci;
-            s1r = br + dr;
-            s1i = bi + di;
-            d1r = br - dr;
-            d1i = bi - di;
-            y = s0r + s1r;
-            LANE_STORE(re + i0, y);
-            y = s0i + s1i;
-            LANE_STORE(im + i0, y);
-            /* (a - c) + i (b - d), (a + c) - (b + d), (a - c) - i (b - d) */
-            TWIDDLE_STORE(i1, d0r - d1i, d0i + d1r, w1r + k, w1i + k);
-            TWIDDLE_STORE(i2, s0r - s1r, s0i - s1i, w2r + k, w2i + k);
-            TWIDDLE_STORE(i3, d0r + d1i, d0i - d1r, w3r + k, w3i + k);
-        }
-    }
-}
-
 /* The last stage (length 4, twiddles 1): additions only. */
 static void stage4(double *restrict re, double *restrict im)
 {
@@ -173,25 +109,20 @@ static void stage4(double *restrict re, double *restrict im)
     }
 }
 
-/* In-place inverse DFT (no 1/N) x[n] = sum_k X[k] e^{+2 pi i k n / N} of a
- * spectrum in natural order, the result at the places pos (sweep_fft_init):
- * radix-4 decimation in frequency (Cooley and Tukey 1965; Oppenheim and
- * Schafer, Discrete-Time Signal Processing, 9.3 and problem 9.52 on
- * higher radices).  pruned: X[k] = 0 for N/4 <= k < 3N/4. */
-static void ifft4(const sweep_fft *f, double *re, double *im, int pruned)
-{
-    int len = NS, off = 0;
-    if (pruned) {
-        stage_pruned(f, re, im);
-        off = 3 * (NS / 4);
-        len = NS / 4;
-    }
-    for (; len >= 16; len /= 4) {
-        stage(f, re, im, len, off);
-        off += 3 * (len / 4);
-    }
-    stage4(re, im);
-}
+/* the stages in SWEEP_LANES lanes, and in the four of AVX where the
+ * compiler can target it (sweep_lanes.h) */
+#define FFT_LANE sweep_lane
+#define FFT_W SWEEP_LANES
+#define FFT_FN(name) name##_base
+#define FFT_ATTR
+#include "sweep_fft_stages.h"
+#if SWEEP_AVX
+#define FFT_LANE sweep_lane4
+#define FFT_W 4
+#define FFT_FN(name) name##_avx
+#define FFT_ATTR SWEEP_AVX_ATTR
+#include "sweep_fft_stages.h"
+#endif
 
 void sweep_synth2(const sweep_fft *f, const sweep_series *za, const sweep_series *zb,
                   int n_orders, double *re, double *im)
@@ -221,7 +152,13 @@ void sweep_synth2(const sweep_fft *f, const sweep_series *za, const sweep_series
         re[NS - k] = ar + bi;
         im[NS - k] = -ai + br;
     }
-    ifft4(f, re, im, pruned);
+#if SWEEP_AVX
+    if (f->avx) {
+        ifft4_avx(f, re, im, pruned);
+        return;
+    }
+#endif
+    ifft4_base(f, re, im, pruned);
 }
 
 void sweep_samples(const sweep_fft *f, const double complex *z, int n_orders, double *v)

@@ -18,8 +18,23 @@ typedef double sweep_lane;
 #define LANE_SUM(v) (v)
 #endif
 
-/* SWEEP_LANES consecutive doubles from p into the lane value dst, and back */
-#define LANE_LOAD(dst, p) memcpy(&(dst), (p), sizeof(sweep_lane))
-#define LANE_STORE(p, src) memcpy((p), &(src), sizeof(sweep_lane))
+/* SWEEP_LANES consecutive doubles from p into the lane value dst, and back
+ * (any lane type: its own size) */
+#define LANE_LOAD(dst, p) memcpy(&(dst), (p), sizeof(dst))
+#define LANE_STORE(p, src) memcpy((p), &(src), sizeof(src))
+
+/* On x86 with gcc or clang, the hottest loops (the FFT's stages, the
+ * series' sums, the samples' extremes) also in four lanes of an AVX
+ * register, compiled for AVX alone (SWEEP_AVX_ATTR: no FMA, so every
+ * operation rounds as in two lanes, the sums grouped alike: the same
+ * results bit for bit) and taken when the processor and the system have
+ * it (sweep_fft.avx, set by sweep_fft_init). */
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#define SWEEP_AVX 1
+typedef double sweep_lane4 __attribute__((vector_size(4 * sizeof(double))));
+#define SWEEP_AVX_ATTR __attribute__((target("avx")))
+#else
+#define SWEEP_AVX 0
+#endif
 
 #endif

@@ -7,6 +7,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#if SWEEP_AVX
+#include <immintrin.h>
+#endif
 
 /* |z| without hypot's care for overflow (amplitudes are far from it) */
 static double mag(double complex z)
@@ -76,12 +79,14 @@ static void half_angle(const sweep_fft *f, double th, double *c, double *s)
 
 /* v and its first four derivatives at th, the powers e^{i k th / 2} by
  * recurrence from one sine and cosine (half_angle; none per order): four
- * recurrences side by side, orders k..k+3 (in two pairs of lanes,
+ * recurrences side by side, orders k..k+3 (in groups of lanes,
  * sweep_lanes.h), each by the step e^{2 i th}, so that no recurrence waits
  * on another's latency.  With t = z e^{i q th}: d0 = sum Im t,
  * d1 = sum q Re t, d2 = -sum q^2 Im t, d3 = -sum q^3 Re t,
- * d4 = sum q^4 Im t. */
-/* lane group g of series_at: orders k + g SWEEP_LANES .. */
+ * d4 = sum q^4 Im t.  Each of the four places k mod 4 has its own sums,
+ * added at the end as (0 + 1) + (2 + 3): the same in one, two or four
+ * lanes (the AVX path, series_sums_avx, gives the same bits). */
+/* the sums of lane group g of series_sums: orders k + g SWEEP_LANES .. */
 #define SERIES_GROUP(g)                                               \
     do {                                                              \
         const int kg = k + (g) * SWEEP_LANES;                         \
@@ -94,30 +99,26 @@ static void half_angle(const sweep_fft *f, double th, double *c, double *s)
         ti = zr * s[g] + zi * c[g];                                   \
         u = q1 * tr;                                                  \
         w = q2 * ti;                                                  \
-        v0 = v0 + ti;                                                 \
-        v1 = v1 + u;                                                  \
-        v2 = v2 + w;                                                  \
-        v3 = v3 + q2 * u;                                             \
-        v4 = v4 + q2 * w;                                             \
+        v[0][g] = v[0][g] + ti;                                       \
+        v[1][g] = v[1][g] + u;                                        \
+        v[2][g] = v[2][g] + w;                                        \
+        v[3][g] = v[3][g] + q2 * u;                                   \
+        v[4][g] = v[4][g] + q2 * w;                                   \
         t = c[g] * cs - s[g] * ss;                                    \
         s[g] = s[g] * cs + c[g] * ss;                                 \
         c[g] = t;                                                     \
     } while (0)
 
-static void series_at(const sweep_fft *f, const sweep_series *z, int n_orders, double th,
-                      double d[5])
+#define N_GROUP (4 / SWEEP_LANES)
+
+/* the five sums of the series at the powers p[j] = e^{i (j + 1) th / 2},
+ * into sum[m][j]: the sum of the orders k = j mod 4 */
+static void series_sums(const sweep_fft *f, const sweep_series *z, int n_orders,
+                        double p[4][2], double sum[5][4])
 {
-    /* the complex products in real arithmetic: finite operands, no
-     * C99 Annex G recovery of infinities (and no call to __muldc3) */
-    double p[4][2], v[5];
-    sweep_lane c[4 / SWEEP_LANES], s[4 / SWEEP_LANES], cs, ss, v0, v1, v2, v3, v4;
-    int k, g, j;
-    half_angle(f, th, &p[0][0], &p[0][1]);
-    for (j = 1; j < 4; ++j) { /* e^{i (j + 1) th / 2} */
-        p[j][0] = p[j - 1][0] * p[0][0] - p[j - 1][1] * p[0][1];
-        p[j][1] = p[j - 1][1] * p[0][0] + p[j - 1][0] * p[0][1];
-    }
-    for (g = 0; g < 4 / SWEEP_LANES; ++g) {
+    sweep_lane c[N_GROUP], s[N_GROUP], cs, ss, v[5][N_GROUP];
+    int k, g, j, m;
+    for (g = 0; g < N_GROUP; ++g) {
         double cg[SWEEP_LANES], sg[SWEEP_LANES];
         for (j = 0; j < SWEEP_LANES; ++j) {
             cg[j] = p[g * SWEEP_LANES + j][0];
@@ -128,7 +129,11 @@ static void series_at(const sweep_fft *f, const sweep_series *z, int n_orders, d
     }
     cs = c[0] - c[0] + p[3][0]; /* the step e^{2 i th} in every lane */
     ss = s[0] - s[0] + p[3][1];
-    v0 = v1 = v2 = v3 = v4 = cs - cs;
+    for (m = 0; m < 5; ++m) {
+        for (g = 0; g < N_GROUP; ++g) {
+            v[m][g] = cs - cs;
+        }
+    }
     for (k = 0; k < n_orders; k += 4) {
         SERIES_GROUP(0);
 #if SWEEP_LANES == 2
@@ -139,11 +144,81 @@ static void series_at(const sweep_fft *f, const sweep_series *z, int n_orders, d
         SERIES_GROUP(3);
 #endif
     }
-    v[0] = LANE_SUM(v0);
-    v[1] = LANE_SUM(v1);
-    v[2] = LANE_SUM(v2);
-    v[3] = LANE_SUM(v3);
-    v[4] = LANE_SUM(v4);
+    for (m = 0; m < 5; ++m) {
+        for (g = 0; g < N_GROUP; ++g) {
+            LANE_STORE(&sum[m][g * SWEEP_LANES], v[m][g]);
+        }
+    }
+}
+
+#if SWEEP_AVX
+/* series_sums with the four places in one AVX register */
+SWEEP_AVX_ATTR static void series_sums_avx(const sweep_fft *f, const sweep_series *z, int n_orders,
+                                           double p[4][2], double sum[5][4])
+{
+    sweep_lane4 c, s, cs, ss, v0, v1, v2, v3, v4;
+    double cg[4], sg[4];
+    int k, j;
+    for (j = 0; j < 4; ++j) {
+        cg[j] = p[j][0];
+        sg[j] = p[j][1];
+    }
+    LANE_LOAD(c, cg);
+    LANE_LOAD(s, sg);
+    cs = c - c + p[3][0];
+    ss = s - s + p[3][1];
+    v0 = v1 = v2 = v3 = v4 = cs - cs;
+    for (k = 0; k < n_orders; k += 4) {
+        sweep_lane4 zr, zi, q1, q2, tr, ti, u, w, t;
+        LANE_LOAD(zr, z->re + k);
+        LANE_LOAD(zi, z->im + k);
+        LANE_LOAD(q1, f->q1 + k);
+        LANE_LOAD(q2, f->q2 + k);
+        tr = zr * c - zi * s;
+        ti = zr * s + zi * c;
+        u = q1 * tr;
+        w = q2 * ti;
+        v0 = v0 + ti;
+        v1 = v1 + u;
+        v2 = v2 + w;
+        v3 = v3 + q2 * u;
+        v4 = v4 + q2 * w;
+        t = c * cs - s * ss;
+        s = s * cs + c * ss;
+        c = t;
+    }
+    LANE_STORE(sum[0], v0);
+    LANE_STORE(sum[1], v1);
+    LANE_STORE(sum[2], v2);
+    LANE_STORE(sum[3], v3);
+    LANE_STORE(sum[4], v4);
+}
+#endif
+
+static void series_at(const sweep_fft *f, const sweep_series *z, int n_orders, double th,
+                      double d[5])
+{
+    /* the complex products in real arithmetic: finite operands, no
+     * C99 Annex G recovery of infinities (and no call to __muldc3) */
+    double p[4][2], sum[5][4], v[5];
+    int j, m;
+    half_angle(f, th, &p[0][0], &p[0][1]);
+    for (j = 1; j < 4; ++j) { /* e^{i (j + 1) th / 2} */
+        p[j][0] = p[j - 1][0] * p[0][0] - p[j - 1][1] * p[0][1];
+        p[j][1] = p[j - 1][1] * p[0][0] + p[j - 1][0] * p[0][1];
+    }
+#if SWEEP_AVX
+    if (f->avx) {
+        series_sums_avx(f, z, n_orders, p, sum);
+    } else {
+        series_sums(f, z, n_orders, p, sum);
+    }
+#else
+    series_sums(f, z, n_orders, p, sum);
+#endif
+    for (m = 0; m < 5; ++m) {
+        v[m] = (sum[m][0] + sum[m][1]) + (sum[m][2] + sum[m][3]);
+    }
     d[0] = v[0];
     d[1] = v[1];
     d[2] = -v[2];
@@ -246,6 +321,33 @@ static double circ_dist(double a, double b)
     return fmin(d, 4.0 * CD_PI - d);
 }
 
+#if SWEEP_AVX
+/* block_extremes in AVX registers: the same extremes (max and min are
+ * exact, m > x ? m : x is vmaxpd's rule as maxsd's) */
+SWEEP_AVX_ATTR static void block_extremes_avx(const double *x, double *bmax, double *bmin)
+{
+    int b, i;
+    for (b = 0; b < NS / BLOCK; ++b) {
+        const double *xb = x + b * BLOCK;
+        __m256d mx = _mm256_loadu_pd(xb), mn = mx;
+        __m128d h, l;
+        for (i = 4; i < BLOCK; i += 4) {
+            __m256d v = _mm256_loadu_pd(xb + i);
+            mx = _mm256_max_pd(mx, v);
+            mn = _mm256_min_pd(mn, v);
+        }
+        h = _mm256_extractf128_pd(mx, 1);
+        l = _mm256_castpd256_pd128(mx);
+        l = _mm_max_pd(l, h);
+        bmax[b] = _mm_cvtsd_f64(_mm_max_sd(l, _mm_unpackhi_pd(l, l)));
+        h = _mm256_extractf128_pd(mn, 1);
+        l = _mm256_castpd256_pd128(mn);
+        l = _mm_min_pd(l, h);
+        bmin[b] = _mm_cvtsd_f64(_mm_min_sd(l, _mm_unpackhi_pd(l, l)));
+    }
+}
+#endif
+
 /* The largest and the smallest sample of each block, without branches, in
  * four independent lanes (no lane waits for another; m = m > x ? m : x is
  * one maxsd with x from memory). */
@@ -342,7 +444,15 @@ static double peak_refined(const sweep_fft *f, const sweep_series *z, int n_orde
     const series_norms nm = norms(f, z, n_orders);
     double bmax[NS / BLOCK], bmin[NS / BLOCK], xmax, xmin;
     int b, imax = 0, imin = 0;
+#if SWEEP_AVX
+    if (f->avx) {
+        block_extremes_avx(x, bmax, bmin);
+    } else {
+        block_extremes(x, bmax, bmin);
+    }
+#else
     block_extremes(x, bmax, bmin);
+#endif
     for (b = 1; b < NS / BLOCK; ++b) {
         imax = bmax[b] > bmax[imax] ? b : imax;
         imin = bmin[b] < bmin[imin] ? b : imin;
