@@ -7,42 +7,11 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#if SWEEP_AVX
-#include <immintrin.h>
-#endif
 
 /* |z| without hypot's care for overflow (amplitudes are far from it) */
 static double mag(double complex z)
 {
     return sqrt(creal(z) * creal(z) + cimag(z) * cimag(z));
-}
-
-/* The sums of |z|, q^2 |z|, q^3 |z| and q^5 |z| (|z| as |Re| + |Im|, a
- * bound) over the orders of a series: bounds of |v| and its derivatives. */
-typedef struct {
-    double a0, a2, a3, a5;
-} series_norms;
-
-static series_norms norms(const sweep_fft *f, const sweep_series *z, int n_orders)
-{
-    series_norms nm;
-    double a0[2] = {0.0, 0.0}, a2[2] = {0.0, 0.0}, a3[2] = {0.0, 0.0}, a5[2] = {0.0, 0.0};
-    int k0, l;
-    for (k0 = 0; k0 < n_orders; k0 += 2) { /* two orders to a pair of lanes */
-        for (l = 0; l < 2; ++l) {
-            const int k = k0 + l;
-            double a = fabs(z->re[k]) + fabs(z->im[k]), t = f->q2[k] * a;
-            a0[l] += a;
-            a2[l] += t;
-            a3[l] += f->q1[k] * t;
-            a5[l] += f->q3[k] * t;
-        }
-    }
-    nm.a0 = a0[0] + a0[1];
-    nm.a2 = a2[0] + a2[1];
-    nm.a3 = a3[0] + a3[1];
-    nm.a5 = a5[0] + a5[1];
-    return nm;
 }
 
 /* cos and sin of th / 2: the nearest sample's from the table (f->hc,
@@ -86,115 +55,6 @@ static void half_angle(const sweep_fft *f, double th, double *c, double *s)
  * d4 = sum q^4 Im t.  Each of the four places k mod 4 has its own sums,
  * added at the end as (0 + 1) + (2 + 3): the same in one, two or four
  * lanes (the AVX path, series_sums_avx, gives the same bits). */
-/* the sums of lane group g of series_sums: orders k + g SWEEP_LANES .. */
-#define SERIES_GROUP(g)                                               \
-    do {                                                              \
-        const int kg = k + (g) * SWEEP_LANES;                         \
-        sweep_lane zr, zi, q1, q2, tr, ti, u, w, t;                   \
-        LANE_LOAD(zr, z->re + kg);                                    \
-        LANE_LOAD(zi, z->im + kg);                                    \
-        LANE_LOAD(q1, f->q1 + kg);                                    \
-        LANE_LOAD(q2, f->q2 + kg);                                    \
-        tr = zr * c[g] - zi * s[g];                                   \
-        ti = zr * s[g] + zi * c[g];                                   \
-        u = q1 * tr;                                                  \
-        w = q2 * ti;                                                  \
-        v[0][g] = v[0][g] + ti;                                       \
-        v[1][g] = v[1][g] + u;                                        \
-        v[2][g] = v[2][g] + w;                                        \
-        v[3][g] = v[3][g] + q2 * u;                                   \
-        v[4][g] = v[4][g] + q2 * w;                                   \
-        t = c[g] * cs - s[g] * ss;                                    \
-        s[g] = s[g] * cs + c[g] * ss;                                 \
-        c[g] = t;                                                     \
-    } while (0)
-
-#define N_GROUP (4 / SWEEP_LANES)
-
-/* the five sums of the series at the powers p[j] = e^{i (j + 1) th / 2},
- * into sum[m][j]: the sum of the orders k = j mod 4 */
-static void series_sums(const sweep_fft *f, const sweep_series *z, int n_orders,
-                        double p[4][2], double sum[5][4])
-{
-    sweep_lane c[N_GROUP], s[N_GROUP], cs, ss, v[5][N_GROUP];
-    int k, g, j, m;
-    for (g = 0; g < N_GROUP; ++g) {
-        double cg[SWEEP_LANES], sg[SWEEP_LANES];
-        for (j = 0; j < SWEEP_LANES; ++j) {
-            cg[j] = p[g * SWEEP_LANES + j][0];
-            sg[j] = p[g * SWEEP_LANES + j][1];
-        }
-        LANE_LOAD(c[g], cg);
-        LANE_LOAD(s[g], sg);
-    }
-    cs = c[0] - c[0] + p[3][0]; /* the step e^{2 i th} in every lane */
-    ss = s[0] - s[0] + p[3][1];
-    for (m = 0; m < 5; ++m) {
-        for (g = 0; g < N_GROUP; ++g) {
-            v[m][g] = cs - cs;
-        }
-    }
-    for (k = 0; k < n_orders; k += 4) {
-        SERIES_GROUP(0);
-#if SWEEP_LANES == 2
-        SERIES_GROUP(1);
-#else
-        SERIES_GROUP(1);
-        SERIES_GROUP(2);
-        SERIES_GROUP(3);
-#endif
-    }
-    for (m = 0; m < 5; ++m) {
-        for (g = 0; g < N_GROUP; ++g) {
-            LANE_STORE(&sum[m][g * SWEEP_LANES], v[m][g]);
-        }
-    }
-}
-
-#if SWEEP_AVX
-/* series_sums with the four places in one AVX register */
-SWEEP_AVX_ATTR static void series_sums_avx(const sweep_fft *f, const sweep_series *z, int n_orders,
-                                           double p[4][2], double sum[5][4])
-{
-    sweep_lane4 c, s, cs, ss, v0, v1, v2, v3, v4;
-    double cg[4], sg[4];
-    int k, j;
-    for (j = 0; j < 4; ++j) {
-        cg[j] = p[j][0];
-        sg[j] = p[j][1];
-    }
-    LANE_LOAD(c, cg);
-    LANE_LOAD(s, sg);
-    cs = c - c + p[3][0];
-    ss = s - s + p[3][1];
-    v0 = v1 = v2 = v3 = v4 = cs - cs;
-    for (k = 0; k < n_orders; k += 4) {
-        sweep_lane4 zr, zi, q1, q2, tr, ti, u, w, t;
-        LANE_LOAD(zr, z->re + k);
-        LANE_LOAD(zi, z->im + k);
-        LANE_LOAD(q1, f->q1 + k);
-        LANE_LOAD(q2, f->q2 + k);
-        tr = zr * c - zi * s;
-        ti = zr * s + zi * c;
-        u = q1 * tr;
-        w = q2 * ti;
-        v0 = v0 + ti;
-        v1 = v1 + u;
-        v2 = v2 + w;
-        v3 = v3 + q2 * u;
-        v4 = v4 + q2 * w;
-        t = c * cs - s * ss;
-        s = s * cs + c * ss;
-        c = t;
-    }
-    LANE_STORE(sum[0], v0);
-    LANE_STORE(sum[1], v1);
-    LANE_STORE(sum[2], v2);
-    LANE_STORE(sum[3], v3);
-    LANE_STORE(sum[4], v4);
-}
-#endif
-
 static void series_at(const sweep_fft *f, const sweep_series *z, int n_orders, double th,
                       double d[5])
 {
@@ -207,15 +67,7 @@ static void series_at(const sweep_fft *f, const sweep_series *z, int n_orders, d
         p[j][0] = p[j - 1][0] * p[0][0] - p[j - 1][1] * p[0][1];
         p[j][1] = p[j - 1][1] * p[0][0] + p[j - 1][0] * p[0][1];
     }
-#if SWEEP_AVX
-    if (f->avx) {
-        series_sums_avx(f, z, n_orders, p, sum);
-    } else {
-        series_sums(f, z, n_orders, p, sum);
-    }
-#else
-    series_sums(f, z, n_orders, p, sum);
-#endif
+    sweep_k_series_sums(f, z, n_orders, p, sum);
     for (m = 0; m < 5; ++m) {
         v[m] = (sum[m][0] + sum[m][1]) + (sum[m][2] + sum[m][3]);
     }
@@ -269,7 +121,7 @@ static int taylor_max(const double d[5], double *s_out, double *p_out)
  * below v* for |d| < 3 |v''(th*)| / a3 (taken with a tenth to spare);
  * *r_ex = 0 when the search stopped otherwise. */
 static double refine(const sweep_fft *f, const sweep_series *z, int n_orders, const double *x,
-                     int n, int i, double sign, const series_norms *nm, double *th_ex,
+                     int n, int i, double sign, const sweep_norms *nm, double *th_ex,
                      double *r_ex)
 {
     const double h = 4.0 * CD_PI / (double)n, tol = 120e-12 * nm->a0;
@@ -312,69 +164,13 @@ static double refine(const sweep_fft *f, const sweep_series *z, int n_orders, co
     return best;
 }
 
-#define BLOCK 16 /* samples per block of the scan */
+#define BLOCK SWEEP_BLOCK
 
 /* the distance of two angles on the 4 pi cycle */
 static double circ_dist(double a, double b)
 {
     double d = fmod(fabs(a - b), 4.0 * CD_PI);
     return fmin(d, 4.0 * CD_PI - d);
-}
-
-#if SWEEP_AVX
-/* block_extremes in AVX registers: the same extremes (max and min are
- * exact, m > x ? m : x is vmaxpd's rule as maxsd's) */
-SWEEP_AVX_ATTR static void block_extremes_avx(const double *x, double *bmax, double *bmin)
-{
-    int b, i;
-    for (b = 0; b < NS / BLOCK; ++b) {
-        const double *xb = x + b * BLOCK;
-        __m256d mx = _mm256_loadu_pd(xb), mn = mx;
-        __m128d h, l;
-        for (i = 4; i < BLOCK; i += 4) {
-            __m256d v = _mm256_loadu_pd(xb + i);
-            mx = _mm256_max_pd(mx, v);
-            mn = _mm256_min_pd(mn, v);
-        }
-        h = _mm256_extractf128_pd(mx, 1);
-        l = _mm256_castpd256_pd128(mx);
-        l = _mm_max_pd(l, h);
-        bmax[b] = _mm_cvtsd_f64(_mm_max_sd(l, _mm_unpackhi_pd(l, l)));
-        h = _mm256_extractf128_pd(mn, 1);
-        l = _mm256_castpd256_pd128(mn);
-        l = _mm_min_pd(l, h);
-        bmin[b] = _mm_cvtsd_f64(_mm_min_sd(l, _mm_unpackhi_pd(l, l)));
-    }
-}
-#endif
-
-/* The largest and the smallest sample of each block, without branches, in
- * four independent lanes (no lane waits for another; m = m > x ? m : x is
- * one maxsd with x from memory). */
-static void block_extremes(const double *x, double *bmax, double *bmin)
-{
-    int b, i;
-    for (b = 0; b < NS / BLOCK; ++b) {
-        const double *xb = x + b * BLOCK;
-        double mx0 = xb[0], mx1 = xb[1], mx2 = xb[2], mx3 = xb[3];
-        double mn0 = xb[0], mn1 = xb[1], mn2 = xb[2], mn3 = xb[3];
-        for (i = 4; i < BLOCK; i += 4) {
-            mx0 = mx0 > xb[i] ? mx0 : xb[i];
-            mx1 = mx1 > xb[i + 1] ? mx1 : xb[i + 1];
-            mx2 = mx2 > xb[i + 2] ? mx2 : xb[i + 2];
-            mx3 = mx3 > xb[i + 3] ? mx3 : xb[i + 3];
-            mn0 = mn0 < xb[i] ? mn0 : xb[i];
-            mn1 = mn1 < xb[i + 1] ? mn1 : xb[i + 1];
-            mn2 = mn2 < xb[i + 2] ? mn2 : xb[i + 2];
-            mn3 = mn3 < xb[i + 3] ? mn3 : xb[i + 3];
-        }
-        mx0 = mx1 > mx0 ? mx1 : mx0;
-        mx2 = mx3 > mx2 ? mx3 : mx2;
-        mn0 = mn1 < mn0 ? mn1 : mn0;
-        mn2 = mn3 < mn2 ? mn3 : mn2;
-        bmax[b] = mx2 > mx0 ? mx2 : mx0;
-        bmin[b] = mn2 < mn0 ? mn2 : mn0;
-    }
 }
 
 /* The most sign * v can reach within half a sample of place i: the
@@ -404,7 +200,7 @@ static double local_bound(const sweep_fft *f, const double *x, int i, double sig
  * local bound (local_bound) above it, and its half-sample neighbourhood
  * not where the one found is known to be the highest. */
 static double search(const sweep_fft *f, const sweep_series *z, int n_orders, const double *x,
-                     const double *bext, int iext, double sign, const series_norms *nm)
+                     const double *bext, int iext, double sign, const sweep_norms *nm)
 {
     const double h = 4.0 * CD_PI / (double)NS, bound = nm->a2 * h * h / 8.0;
     const double e3 = nm->a3 * h * h * h / 16.0;
@@ -415,8 +211,15 @@ static double search(const sweep_fft *f, const sweep_series *z, int n_orders, co
         if (!(sign * bext[b] > thr)) {
             continue;
         }
-        for (i = b * BLOCK; i < (b + 1) * BLOCK; ++i) {
+        /* the samples above the threshold (as it stands here), by a mask */
+        unsigned m = sweep_k_above(f, x + b * BLOCK, sign, thr);
+        for (; m != 0u; m &= m - 1u) {
             double th_c, r_c, v;
+            int j = 0;
+            while (!(m & (1u << j))) {
+                ++j;
+            }
+            i = b * BLOCK + j;
             if (i == iext || !(sign * x[i] > thr) ||
                 circ_dist(h * (double)f->pos[i], th_b) + 0.5 * h < r_b ||
                 !(local_bound(f, x, i, sign, e3) > best)) {
@@ -441,18 +244,10 @@ static double search(const sweep_fft *f, const sweep_series *z, int n_orders, co
 static double peak_refined(const sweep_fft *f, const sweep_series *z, int n_orders,
                            const double *x)
 {
-    const series_norms nm = norms(f, z, n_orders);
+    const sweep_norms nm = sweep_k_norms(f, z, n_orders);
     double bmax[NS / BLOCK], bmin[NS / BLOCK], xmax, xmin;
     int b, imax = 0, imin = 0;
-#if SWEEP_AVX
-    if (f->avx) {
-        block_extremes_avx(x, bmax, bmin);
-    } else {
-        block_extremes(x, bmax, bmin);
-    }
-#else
-    block_extremes(x, bmax, bmin);
-#endif
+    sweep_k_block_extremes(f, x, bmax, bmin);
     for (b = 1; b < NS / BLOCK; ++b) {
         imax = bmax[b] > bmax[imax] ? b : imax;
         imin = bmin[b] < bmin[imin] ? b : imin;
@@ -480,19 +275,6 @@ void sweep_peak2(const sweep_fft *f, const double complex *za, const double comp
     *amp_a = peak_refined(f, &sa, n_orders, re);
     if (zb != NULL && amp_b != NULL) {
         *amp_b = peak_refined(f, &sb, n_orders, im);
-    }
-}
-
-/* out = a - b, sample by sample, SWEEP_LANES at a time */
-static void diff_samples(const double *a, const double *b, double *out)
-{
-    int i;
-    for (i = 0; i < NS; i += SWEEP_LANES) {
-        sweep_lane x, y;
-        LANE_LOAD(x, a + i);
-        LANE_LOAD(y, b + i);
-        x = x - y;
-        LANE_STORE(out + i, x);
     }
 }
 
@@ -568,7 +350,7 @@ static void angle_peaks(sweep *s, double (*v)[NS], const int *list, int nl, int 
             s->tw.re[k] = za->re[k] - zm->re[k];
             s->tw.im[k] = za->im[k] - zm->im[k];
         }
-        diff_samples(x, mean, tmp);
+        sweep_k_diff(&s->fft, x, mean, tmp);
         res->twist_amp_rad[cs][list[j]] = peak_refined(&s->fft, &s->tw, K, tmp);
     }
 }
@@ -580,7 +362,7 @@ static double twist_peak(sweep *s, double complex th[][CD_MAX_MASS], double (*v)
     const int K = s->o.n_orders;
     double tmp[NS];
     int k;
-    diff_samples(v[a], v[b], tmp);
+    sweep_k_diff(&s->fft, v[a], v[b], tmp);
     for (k = 0; k < K; ++k) {
         double complex d = th[k][a] - th[k][b];
         s->tw.re[k] = creal(d);

@@ -98,6 +98,26 @@ int sweep_solve_tree2(const sweep *s, double w0, double w1, const double complex
 void sweep_synth2(const sweep_fft *f, const sweep_series *za, const sweep_series *zb,
                   int n_orders, double *re, double *im);
 
+/* The loops over every order or sample of the peaks' search, the same bits
+ * in every lane width (sweep_kernels.c): */
+#define SWEEP_BLOCK 16 /* samples per block of the scan */
+/* the sums of |z|, q^2 |z|, q^3 |z|, q^5 |z| (|z| as |Re| + |Im|) over the
+ * orders of z: bounds of the series' |v| and derivatives */
+typedef struct {
+    double a0, a2, a3, a5;
+} sweep_norms;
+sweep_norms sweep_k_norms(const sweep_fft *f, const sweep_series *z, int n_orders);
+/* the five sums of sweep_peak.c's series_at, at the powers
+ * p[j] = e^{i (j + 1) th / 2}: sum[m][j] over the orders k = j mod 4 */
+void sweep_k_series_sums(const sweep_fft *f, const sweep_series *z, int n_orders, double p[4][2],
+                         double sum[5][4]);
+/* the largest and smallest sample of each block of SWEEP_BLOCK */
+void sweep_k_block_extremes(const sweep_fft *f, const double *x, double *bmax, double *bmin);
+/* out = a - b, NS samples */
+void sweep_k_diff(const sweep_fft *f, const double *a, const double *b, double *out);
+/* bit i: sign * xb[i] > thr, i < SWEEP_BLOCK */
+unsigned sweep_k_above(const sweep_fft *f, const double *xb, double sign, double thr);
+
 /* The peaks of one case (cs: 0 the first, 1 the case without the ring) from
  * th (per order per mass) into res: angles, twists, section torques and
  * stresses, the crank twist, the nose's and the stresses' orders. */
