@@ -333,27 +333,36 @@ static double film_power_w(const sweep *s, sweep_link lk)
     return p;
 }
 
-/* theta at every engine mass (NAN phasor for absent ones) per order. */
+/* theta at every engine mass (NAN phasor for absent ones) per order; the
+ * ring's update x - (z theta_h) y in real arithmetic (finite operands: no
+ * C99 Annex G recovery, no __muldc3). */
 static void thetas(const sweep *s, int with_ring, sweep_link lk, double complex th[][CD_MAX_MASS])
 {
     const cd_engine *e = s->e;
     double omega = s->speed_rpm * 2.0 * CD_PI / 60.0;
     int k, i;
     for (k = 0; k < s->o.n_orders; ++k) {
-        double w = 0.5 * (double)(k + 1) * omega;
+        const double complex *x = s->x[k], *y = s->y[k];
+        double complex *t = th[k];
+        double w = 0.5 * (double)(k + 1) * omega, ur = 0.0, ui = 0.0;
         double complex g = 0.0, z = 0.0, thh = 0.0;
         if (with_ring) {
+            double complex u;
             ring_terms(s, w, link_stiffness(s, w, lk), &g, &z);
-            thh = s->x[k][s->h] * recip(1.0 + z * s->y[k][s->h]);
+            thh = x[s->h] * recip(1.0 + z * y[s->h]);
+            u = z * thh;
+            ur = creal(u);
+            ui = cimag(u);
         }
         for (i = 0; i < e->n_mass; ++i) {
             int d = s->shaft.dof_of_mass[i];
             if (i == s->ring) {
-                th[k][i] = with_ring ? g * thh : NAN;
+                t[i] = with_ring ? g * thh : NAN;
             } else if (d < 0) {
-                th[k][i] = NAN;
+                t[i] = NAN;
             } else {
-                th[k][i] = with_ring ? s->x[k][d] - z * thh * s->y[k][d] : s->x[k][d];
+                double xr = creal(x[d]), xi = cimag(x[d]), yr = creal(y[d]), yi = cimag(y[d]);
+                t[i] = sweep_cplx(xr - (ur * yr - ui * yi), xi - (ur * yi + ui * yr));
             }
         }
     }

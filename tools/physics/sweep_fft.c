@@ -109,18 +109,75 @@ static void stage4(double *restrict re, double *restrict im)
     }
 }
 
+#if SWEEP_AVX
+#include <immintrin.h>
+
+/* the 4 x 4 doubles a[0..3] transposed (row j: lane j of each) */
+#define TRANSPOSE4(a)                                                        \
+    do {                                                                     \
+        __m256d t0_ = _mm256_unpacklo_pd((a)[0], (a)[1]);                    \
+        __m256d t1_ = _mm256_unpackhi_pd((a)[0], (a)[1]);                    \
+        __m256d t2_ = _mm256_unpacklo_pd((a)[2], (a)[3]);                    \
+        __m256d t3_ = _mm256_unpackhi_pd((a)[2], (a)[3]);                    \
+        (a)[0] = _mm256_permute2f128_pd(t0_, t2_, 0x20);                     \
+        (a)[1] = _mm256_permute2f128_pd(t1_, t3_, 0x20);                     \
+        (a)[2] = _mm256_permute2f128_pd(t0_, t2_, 0x31);                     \
+        (a)[3] = _mm256_permute2f128_pd(t1_, t3_, 0x31);                     \
+    } while (0)
+
+/* stage4 on four blocks at once: their elements transposed into lanes
+ * (lane b: block b), the same additions lane by lane, transposed back */
+SWEEP_AVX_ATTR static void stage4_avx(double *restrict re, double *restrict im)
+{
+    int b0, j;
+    for (b0 = 0; b0 < NS; b0 += 16) {
+        __m256d r[4], m[4], s0r, s0i, d0r, d0i, s1r, s1i, d1r, d1i;
+        for (j = 0; j < 4; ++j) {
+            r[j] = _mm256_loadu_pd(re + b0 + 4 * j);
+            m[j] = _mm256_loadu_pd(im + b0 + 4 * j);
+        }
+        TRANSPOSE4(r);
+        TRANSPOSE4(m);
+        s0r = _mm256_add_pd(r[0], r[2]);
+        s0i = _mm256_add_pd(m[0], m[2]);
+        d0r = _mm256_sub_pd(r[0], r[2]);
+        d0i = _mm256_sub_pd(m[0], m[2]);
+        s1r = _mm256_add_pd(r[1], r[3]);
+        s1i = _mm256_add_pd(m[1], m[3]);
+        d1r = _mm256_sub_pd(r[1], r[3]);
+        d1i = _mm256_sub_pd(m[1], m[3]);
+        r[0] = _mm256_add_pd(s0r, s1r);
+        m[0] = _mm256_add_pd(s0i, s1i);
+        r[1] = _mm256_sub_pd(d0r, d1i);
+        m[1] = _mm256_add_pd(d0i, d1r);
+        r[2] = _mm256_sub_pd(s0r, s1r);
+        m[2] = _mm256_sub_pd(s0i, s1i);
+        r[3] = _mm256_add_pd(d0r, d1i);
+        m[3] = _mm256_sub_pd(d0i, d1r);
+        TRANSPOSE4(r);
+        TRANSPOSE4(m);
+        for (j = 0; j < 4; ++j) {
+            _mm256_storeu_pd(re + b0 + 4 * j, r[j]);
+            _mm256_storeu_pd(im + b0 + 4 * j, m[j]);
+        }
+    }
+}
+#endif
+
 /* the stages in SWEEP_LANES lanes, and in the four of AVX where the
  * compiler can target it (sweep_lanes.h) */
 #define FFT_LANE sweep_lane
 #define FFT_W SWEEP_LANES
 #define FFT_FN(name) name##_base
 #define FFT_ATTR
+#define FFT_STAGE4 stage4
 #include "sweep_fft_stages.h"
 #if SWEEP_AVX
 #define FFT_LANE sweep_lane4
 #define FFT_W 4
 #define FFT_FN(name) name##_avx
 #define FFT_ATTR SWEEP_AVX_ATTR
+#define FFT_STAGE4 stage4_avx
 #include "sweep_fft_stages.h"
 #endif
 

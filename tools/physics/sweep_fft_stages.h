@@ -1,7 +1,7 @@
 /* sweep_fft_stages.h - internal to tools/physics/sweep_fft.c, included
  * once per lane type: the stages of the inverse FFT with FFT_LANE (a lane
  * type of FFT_W doubles, sweep_lanes.h), the functions named FFT_FN(name)
- * and compiled with FFT_ATTR.  Every butterfly's arithmetic is the same
+ * and compiled with FFT_ATTR, the last stage FFT_STAGE4.  Every butterfly's arithmetic is the same
  * whatever the lanes, so every lane type gives the same samples. */
 /* The first stage (length NS) of the inverse transform when the spectrum's
  * middle half is zero (the orders fill less than a quarter: X[k] = 0 for
@@ -90,10 +90,11 @@ FFT_ATTR static void FFT_FN(ifft4)(const sweep_fft *f, double *re, double *im, i
         FFT_FN(stage)(f, re, im, len, off);
         off += 3 * (len / 4);
     }
-    stage4(re, im);
+    FFT_STAGE4(re, im);
 }
 
 #undef FFT_LANE
 #undef FFT_W
 #undef FFT_FN
 #undef FFT_ATTR
+#undef FFT_STAGE4

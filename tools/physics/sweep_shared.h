@@ -7,7 +7,22 @@
 
 #include "sweep.h"
 
+#include <string.h>
+
 #define NS SWEEP_N_SYNTH
+
+/* re + i im, stored as the two doubles a complex is (C99 6.2.5): no
+ * complex product by I, which rounds its zero parts through the infinities'
+ * recovery of Annex G */
+static inline double complex sweep_cplx(double re, double im)
+{
+    double complex z;
+    double p[2];
+    p[0] = re;
+    p[1] = im;
+    memcpy(&z, p, sizeof z);
+    return z;
+}
 
 /* A series of half orders in real and imaginary parts (so that the loops
  * over the orders run two orders to a pair of lanes: the compilers' SLP

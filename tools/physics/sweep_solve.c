@@ -327,10 +327,10 @@ int sweep_solve_tree2(const sweep *s, double w0, double w1, const double complex
         LANE_STORE(c, yr);
         LANE_STORE(e, yi);
         LANE_STORE(f, m2[j]);
-        x0[d] = a[0] + I * b[0];
-        y0[d] = c[0] + I * e[0];
-        x1[d] = a[1] + I * b[1];
-        y1[d] = c[1] + I * e[1];
+        x0[d] = sweep_cplx(a[0], b[0]);
+        y0[d] = sweep_cplx(c[0], e[0]);
+        x1[d] = sweep_cplx(a[1], b[1]);
+        y1[d] = sweep_cplx(c[1], e[1]);
         /* |l|^2 above LMAX^2, or NAN */
         bad |= !(f[0] <= SWEEP_TREE_LMAX * SWEEP_TREE_LMAX) ? 1 : 0;
         bad |= !(f[1] <= SWEEP_TREE_LMAX * SWEEP_TREE_LMAX) ? 2 : 0;
