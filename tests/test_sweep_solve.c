@@ -26,6 +26,7 @@
 #include "response.h"
 #include "support_core.h"
 #include "sweep.h"
+#include "sweep_lanes.h"
 #include "sweep_shared.h"
 
 static unsigned long lcg(unsigned long *s)
@@ -78,52 +79,65 @@ static void test_tree_vs_zgesv(void **state)
     cd_engine *e = sc_load_engine(SC_RUBY);
     sweep *s = sc_sweep(e, 1.0, 0, 25.0);
     const cd_model *m;
-    double complex u[2][CD_MAX_MASS], x[2][CD_MAX_MASS], y[2][CD_MAX_MASS];
-    double complex ref[CD_MAX_MASS], eh[CD_MAX_MASS];
+    double complex u[SWEEP_TREE_MAX_LANES][CD_MAX_MASS], x[SWEEP_TREE_MAX_LANES][CD_MAX_MASS];
+    double complex y[SWEEP_TREE_MAX_LANES][CD_MAX_MASS], ref[CD_MAX_MASS], eh[CD_MAX_MASS];
     unsigned long seed = 11;
     double complex px[CD_MAX_MASS], py[CD_MAX_MASS];
     double worst = 0.0, worst_piv = 0.0;
-    int i, l, d, n_flag = 0, n_kept = 0;
+    int i, l, d, n_flag = 0, n_kept = 0, pass, nl, avx;
     (void)state;
     assert_non_null(s);
     m = &s->shaft;
+    avx = s->fft.avx;
     assert_int_equal(s->tree, 1); /* a chain with a branch: a tree */
     assert_true(s->h >= 0);
     for (d = 0; d < m->n; ++d) {
         eh[d] = d == s->h ? 1.0 : 0.0;
     }
-    for (i = 0; i < 3000; i += 2) {
-        double w[2];
-        int bad;
-        for (l = 0; l < 2; ++l) {
-            w[l] = 2.0 * CD_PI * 0.5 * pow(2000.0, (double)(i + l) / 2999.0);
-            for (d = 0; d < m->n; ++d) {
-                u[l][d] = 1e3 * (urand(&seed) + I * urand(&seed));
+    for (pass = 0; pass < 2; ++pass) {
+        /* the lanes of AVX (where the processor has it), then of the generic path */
+        s->fft.avx = pass == 0 ? avx : 0;
+        nl = sweep_tree_lanes(s);
+        for (i = 0; i + nl <= 3000; i += nl) {
+            const double complex *up[SWEEP_TREE_MAX_LANES];
+            double complex *xp[SWEEP_TREE_MAX_LANES], *yp[SWEEP_TREE_MAX_LANES];
+            double w[SWEEP_TREE_MAX_LANES];
+            int bad;
+            for (l = 0; l < nl; ++l) {
+                w[l] = 2.0 * CD_PI * 0.5 * pow(2000.0, (double)(i + l) / 2999.0);
+                for (d = 0; d < m->n; ++d) {
+                    u[l][d] = 1e3 * (urand(&seed) + I * urand(&seed));
+                }
+                up[l] = u[l];
+                xp[l] = x[l];
+                yp[l] = y[l];
             }
-        }
-        bad = sweep_solve_tree2(s, w[0], w[1], u[0], u[1], -1, 0.0, x[0], y[0], x[1], y[1]);
-        for (l = 0; l < 2; ++l) {
-            if (bad & (1 << l)) {
-                ++n_flag;
-                continue;
+            bad = sweep_solve_tree(s, w, up, -1, 0.0, xp, yp);
+            for (l = 0; l < nl; ++l) {
+                if (bad & (1 << l)) {
+                    ++n_flag;
+                    continue;
+                }
+                ++n_kept;
+                assert_int_equal(response_harmonic(m, w[l], u[l], ref), 0);
+                worst = fmax(worst, rel_diff(x[l], ref, m->n));
+                assert_int_equal(response_harmonic(m, w[l], eh, ref), 0);
+                worst = fmax(worst, rel_diff(y[l], ref, m->n));
+                /* the pivoting solve's own distance from zgesv, for scale */
+                pivoted(s, w[l], u[l], px, py);
+                worst_piv = fmax(worst_piv, rel_diff(py, ref, m->n));
+                assert_int_equal(response_harmonic(m, w[l], u[l], ref), 0);
+                worst_piv = fmax(worst_piv, rel_diff(px, ref, m->n));
             }
-            ++n_kept;
-            assert_int_equal(response_harmonic(m, w[l], u[l], ref), 0);
-            worst = fmax(worst, rel_diff(x[l], ref, m->n));
-            assert_int_equal(response_harmonic(m, w[l], eh, ref), 0);
-            worst = fmax(worst, rel_diff(y[l], ref, m->n));
-            /* the pivoting solve's own distance from zgesv, for scale */
-            pivoted(s, w[l], u[l], px, py);
-            worst_piv = fmax(worst_piv, rel_diff(py, ref, m->n));
-            assert_int_equal(response_harmonic(m, w[l], u[l], ref), 0);
-            worst_piv = fmax(worst_piv, rel_diff(px, ref, m->n));
         }
     }
-    printf("  tree solve against zgesv, 3000 frequencies 0.5 Hz .. 1 kHz: %d kept, worst %.2e "
-           "(the pivoting banded solve: %.2e); %d flagged for pivoting\n", n_kept, worst, worst_piv,
-           n_flag);
+    s->fft.avx = avx;
+    printf("  tree solve against zgesv, 3000 frequencies 0.5 Hz .. 1 kHz, in %s lanes and in %d: "
+           "%d kept, worst %.2e "
+           "(the pivoting banded solve: %.2e); %d flagged for pivoting\n", avx ? "AVX's 4" : "the generic",
+           SWEEP_LANES, n_kept, worst, worst_piv, n_flag);
     assert_true(worst < 1e-9 && worst < 10.0 * worst_piv + 1e-14);
-    assert_true(n_kept > 2900);
+    assert_true(n_kept > 5800);
     sweep_free(s);
     free(e);
 }
@@ -138,7 +152,11 @@ static void test_flagged_order_resolved(void **state)
     cd_model *m = calloc(1, sizeof *m);
     cd_response *r = calloc(1, sizeof *r);
     double complex (*th)[CD_MAX_MASS] = calloc(CD_RESP_MAX_ORDERS, sizeof *th);
-    double complex u[CD_MAX_MASS], x[2][CD_MAX_MASS], y[2][CD_MAX_MASS], ref[CD_MAX_MASS];
+    double complex u[CD_MAX_MASS], x[SWEEP_TREE_MAX_LANES][CD_MAX_MASS];
+    double complex y[SWEEP_TREE_MAX_LANES][CD_MAX_MASS], ref[CD_MAX_MASS];
+    const double complex *up[SWEEP_TREE_MAX_LANES];
+    double complex *xp[SWEEP_TREE_MAX_LANES], *yp[SWEEP_TREE_MAX_LANES];
+    double wl[SWEEP_TREE_MAX_LANES];
     const double c_link = 60.0;
     const int n_ord = (int)(2.0 * e->max_order);
     double w_r, rpm, worst = 0.0;
@@ -164,7 +182,13 @@ static void test_flagged_order_resolved(void **state)
     for (d = 0; d < s->shaft.n; ++d) {
         u[d] = 1.0;
     }
-    assert_int_not_equal(sweep_solve_tree2(s, w_r, w_r, u, u, -1, 0.0, x[0], y[0], x[1], y[1]) & 1, 0);
+    for (k = 0; k < SWEEP_TREE_MAX_LANES; ++k) {
+        wl[k] = k == 0 ? w_r : 0.7 * w_r; /* lane 0 at the resonance, the rest not */
+        up[k] = u;
+        xp[k] = x[k];
+        yp[k] = y[k];
+    }
+    assert_int_equal(sweep_solve_tree(s, wl, up, -1, 0.0, xp, yp), 1);
     /* a speed where an order meets w_r inside the reference's range */
     for (k = n_ord - 1; k >= 0 && kr < 0; --k) {
         rpm = w_r / (0.5 * (k + 1)) * 30.0 / CD_PI;

@@ -254,7 +254,7 @@ static int solve_pivoted(sweep *s, int k, double w, int tq, cd_err *err)
 }
 
 /* x = A^-1 U and y = A^-1 e_h for every order at rpm: two orders at a time
- * along the shaft's tree (sweep_solve_tree2), an order it flags (and every
+ * along the shaft's tree (sweep_solve_tree), an order it flags (and every
  * order of a shaft that is not a tree) by the pivoting elimination. */
 static int solve_speed(sweep *s, double rpm, cd_err *err)
 {
@@ -262,6 +262,7 @@ static int solve_speed(sweep *s, double rpm, cd_err *err)
     const cd_model *m = &s->shaft;
     double omega = rpm * 2.0 * CD_PI / 60.0, load = load_at(s, rpm);
     int c, k, tq = s->o.torque_mass >= 0 ? m->dof_of_mass[s->o.torque_mass] : -1;
+    const int nl = sweep_tree_lanes(s);
     cd_response *r = s->r;
 
     r->speed_rpm = rpm;
@@ -273,19 +274,27 @@ static int solve_speed(sweep *s, double rpm, cd_err *err)
     if (response_torques(e, m, r, err) != 0) {
         return -1;
     }
-    for (k = 0; k < r->n_orders; k += 2) {
-        const int k1 = k + 1 < r->n_orders ? k + 1 : k;
-        double w0 = 0.5 * (double)(k + 1) * omega, w1 = 0.5 * (double)(k1 + 1) * omega;
+    for (k = 0; k < r->n_orders; k += nl) {
         double complex dx[CD_MAX_MASS], dy[CD_MAX_MASS];
-        int bad = 3;
-        if (s->tree) {
-            bad = sweep_solve_tree2(s, w0, w1, r->torque_in[k], r->torque_in[k1], tq,
-                                    s->o.torque_amp_nm, s->x[k], s->y[k],
-                                    k1 != k ? s->x[k1] : dx, k1 != k ? s->y[k1] : dy);
+        const double complex *u[SWEEP_TREE_MAX_LANES];
+        double complex *x[SWEEP_TREE_MAX_LANES], *y[SWEEP_TREE_MAX_LANES];
+        double w[SWEEP_TREE_MAX_LANES];
+        int bad = (1 << nl) - 1, l;
+        for (l = 0; l < nl; ++l) {
+            /* past the last order: the last again, its results dropped */
+            const int kl = k + l < r->n_orders ? k + l : r->n_orders - 1;
+            w[l] = 0.5 * (double)(kl + 1) * omega;
+            u[l] = r->torque_in[kl];
+            x[l] = k + l < r->n_orders ? s->x[kl] : dx;
+            y[l] = k + l < r->n_orders ? s->y[kl] : dy;
         }
-        if (((bad & 1) && solve_pivoted(s, k, w0, tq, err) != 0) ||
-            (k1 != k && (bad & 2) && solve_pivoted(s, k1, w1, tq, err) != 0)) {
-            return -1;
+        if (s->tree) {
+            bad = sweep_solve_tree(s, w, u, tq, s->o.torque_amp_nm, x, y);
+        }
+        for (l = 0; l < nl && k + l < r->n_orders; ++l) {
+            if ((bad & (1 << l)) && solve_pivoted(s, k + l, w[l], tq, err) != 0) {
+                return -1;
+            }
         }
     }
     s->speed_rpm = rpm;

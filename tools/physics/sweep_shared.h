@@ -56,7 +56,7 @@ struct sweep_s {
     double kp[CD_MAX_MASS * CD_MAX_MASS], cp[CD_MAX_MASS * CD_MAX_MASS], jp[CD_MAX_MASS];
     int lo[CD_MAX_MASS], hi0[CD_MAX_MASS]; /* first and last column of row i's entries */
     int band_lo, band_up;                  /* the widest reach below and above the diagonal */
-    /* the shaft as a tree (sweep_solve.c: sweep_solve_tree2): its DOFs in
+    /* the shaft as a tree (sweep_solve.c: sweep_solve_tree): its DOFs in
      * an elimination order, leaves first, each with its parent (-1: a
      * root), the diagonal of K, C, J and the entries of K and C to the
      * parent; tree = 0 when the shaft's graph has a loop or K, C are not
@@ -94,18 +94,19 @@ void sweep_shaft_pattern(sweep *s);
  * right-hand sides in a (overwritten by X): -1 when singular
  * (sweep_solve.c). */
 int sweep_solve2(const sweep *s, double w, solve_scratch *a);
-/* The two orders k0, k0 + 1 at w0, w1 (k0 + 1 < n_orders: the second
- * lane's results dropped) for both right-hand sides, U (the torque phasors
- * u0, u1 at the shaft's DOFs, and amp_nm at DOF tq, -1 none) and e_h, by
- * the elimination along the tree without pivoting, the two orders in a
- * pair of lanes, into x0, y0, x1, y1 (the shaft's DOFs).  Returns a bit
- * per order (1: k0, 2: k0 + 1) whose elimination met a multiplier above
- * SWEEP_TREE_LMAX (or not finite): that order is to be solved again with
- * pivoting (sweep_solve2); its results here are not to be used. */
+/* The orders at w[0..nl) (nl = sweep_tree_lanes(s): as many as the lanes
+ * of one register, 4 with AVX, else 2 or 1), one per lane, for both
+ * right-hand sides, U (the torque phasors u[l] at the shaft's DOFs, and
+ * amp_nm at DOF tq, -1 none) and e_h, by the elimination along the tree
+ * without pivoting, into x[l], y[l] (the shaft's DOFs).  Returns a bit per
+ * lane (1 << l) whose elimination met a multiplier above SWEEP_TREE_LMAX
+ * (or not finite): that order is to be solved again with pivoting
+ * (sweep_solve2); its results here are not to be used. */
 #define SWEEP_TREE_LMAX 1e3
-int sweep_solve_tree2(const sweep *s, double w0, double w1, const double complex *u0,
-                      const double complex *u1, int tq, double amp_nm, double complex *x0,
-                      double complex *y0, double complex *x1, double complex *y1);
+#define SWEEP_TREE_MAX_LANES 4
+int sweep_tree_lanes(const sweep *s);
+int sweep_solve_tree(const sweep *s, const double *w, const double complex *const *u, int tq,
+                     double amp_nm, double complex *const *x, double complex *const *y);
 
 /* The real signals of the series za and zb (NULL: 0) sampled at the
  * SWEEP_N_SYNTH angles 4 pi n / N by one inverse FFT, into re and im in

@@ -235,119 +235,41 @@ static void tree_order(sweep *s)
     s->tree = 1;
 }
 
-/* A lane pair from two doubles */
-static sweep_lane lane2(double a, double b)
-{
-    sweep_lane v;
-    double t[SWEEP_LANES];
-    t[0] = a;
-#if SWEEP_LANES == 2
-    t[1] = b;
-#else
-    (void)b;
+/* the elimination along the tree in SWEEP_LANES lanes, and in AVX's four
+ * where the compiler can target it (the same arithmetic lane by lane) */
+#define TREE_LANE sweep_lane
+#define TREE_W SWEEP_LANES
+#define TREE_FN(name) name##_base
+#define TREE_ATTR
+#include "sweep_solve_tree.h"
+#if SWEEP_AVX
+#define TREE_LANE sweep_lane4
+#define TREE_W 4
+#define TREE_FN(name) name##_avx
+#define TREE_ATTR SWEEP_AVX_ATTR
+#include "sweep_solve_tree.h"
 #endif
-    LANE_LOAD(v, t);
-    return v;
+
+int sweep_tree_lanes(const sweep *s)
+{
+#if SWEEP_AVX
+    return s->fft.avx ? 4 : SWEEP_LANES;
+#else
+    (void)s;
+    return SWEEP_LANES;
+#endif
 }
 
-#if SWEEP_LANES == 2
-/* Along the tree, both orders in the lanes of each value: forward, each
- * place's pivot d (its children's updates in) kept as its reciprocal r,
- * the multiplier l = a_pj r into the parent's diagonal and right-hand
- * sides; back, x_j = r b_j - l x_p.  Without pivoting: the backward error
- * is that of the factors, |L| |U| <= (1 + LMAX) |A| entrywise when every
- * multiplier is at most LMAX (Higham, Accuracy and Stability of Numerical
- * Algorithms, 2nd ed., 9.3), so an order whose elimination needs a larger
- * one is flagged for the pivoting solve. */
-int sweep_solve_tree2(const sweep *s, double w0, double w1, const double complex *u0,
-                      const double complex *u1, int tq, double amp_nm, double complex *x0,
-                      double complex *y0, double complex *x1, double complex *y1)
+int sweep_solve_tree(const sweep *s, const double *w, const double complex *const *u, int tq,
+                     double amp_nm, double complex *const *x, double complex *const *y)
 {
-    const int n = s->shaft.n;
-    sweep_lane dr[CD_MAX_MASS], di[CD_MAX_MASS], b1r[CD_MAX_MASS], b1i[CD_MAX_MASS];
-    sweep_lane b2r[CD_MAX_MASS], b2i[CD_MAX_MASS], rr[CD_MAX_MASS], ri[CD_MAX_MASS];
-    sweep_lane lr[CD_MAX_MASS], li[CD_MAX_MASS], m2[CD_MAX_MASS];
-    sweep_lane w = lane2(w0, w1), w2 = w * w, zero = w - w;
-    int j, bad = 0;
-    for (j = 0; j < n; ++j) {
-        const int d = s->t_dof[j];
-        double ur0 = creal(u0[d]), ui0 = cimag(u0[d]), ur1 = creal(u1[d]), ui1 = cimag(u1[d]);
-        if (d == tq) {
-            ur0 += amp_nm;
-            ur1 += amp_nm;
-        }
-        dr[j] = s->t_kd[j] - w2 * s->t_jd[j];
-        di[j] = w * s->t_cd[j];
-        b1r[j] = lane2(ur0, ur1);
-        b1i[j] = lane2(ui0, ui1);
-        b2r[j] = zero + (d == s->h ? 1.0 : 0.0);
-        b2i[j] = zero;
+#if SWEEP_AVX
+    if (s->fft.avx) {
+        return tree_avx(s, w, u, tq, amp_nm, x, y);
     }
-    for (j = 0; j < n; ++j) {
-        const int p = s->t_par[j];
-        sweep_lane inv = 1.0 / (dr[j] * dr[j] + di[j] * di[j]), ar, ai;
-        rr[j] = dr[j] * inv;
-        ri[j] = -(di[j] * inv);
-        if (p < 0) {
-            /* a root: only a pivot that is not finite flagged (0 x it) */
-            m2[j] = (rr[j] * rr[j] + ri[j] * ri[j]) * 0.0;
-            lr[j] = li[j] = zero;
-            continue;
-        }
-        ar = zero + s->t_ko[j];
-        ai = w * s->t_co[j];
-        lr[j] = ar * rr[j] - ai * ri[j];
-        li[j] = ar * ri[j] + ai * rr[j];
-        m2[j] = lr[j] * lr[j] + li[j] * li[j];
-        dr[p] = dr[p] - (lr[j] * ar - li[j] * ai);
-        di[p] = di[p] - (lr[j] * ai + li[j] * ar);
-        b1r[p] = b1r[p] - (lr[j] * b1r[j] - li[j] * b1i[j]);
-        b1i[p] = b1i[p] - (lr[j] * b1i[j] + li[j] * b1r[j]);
-        b2r[p] = b2r[p] - (lr[j] * b2r[j] - li[j] * b2i[j]);
-        b2i[p] = b2i[p] - (lr[j] * b2i[j] + li[j] * b2r[j]);
-    }
-    for (j = n - 1; j >= 0; --j) {
-        const int p = s->t_par[j], d = s->t_dof[j];
-        sweep_lane xr = rr[j] * b1r[j] - ri[j] * b1i[j], xi = rr[j] * b1i[j] + ri[j] * b1r[j];
-        sweep_lane yr = rr[j] * b2r[j] - ri[j] * b2i[j], yi = rr[j] * b2i[j] + ri[j] * b2r[j];
-        double a[2], b[2], c[2], e[2], f[2];
-        if (p >= 0) {
-            xr = xr - (lr[j] * b1r[p] - li[j] * b1i[p]);
-            xi = xi - (lr[j] * b1i[p] + li[j] * b1r[p]);
-            yr = yr - (lr[j] * b2r[p] - li[j] * b2i[p]);
-            yi = yi - (lr[j] * b2i[p] + li[j] * b2r[p]);
-        }
-        /* the solution replaces the right-hand side, for the children */
-        b1r[j] = xr;
-        b1i[j] = xi;
-        b2r[j] = yr;
-        b2i[j] = yi;
-        LANE_STORE(a, xr);
-        LANE_STORE(b, xi);
-        LANE_STORE(c, yr);
-        LANE_STORE(e, yi);
-        LANE_STORE(f, m2[j]);
-        x0[d] = sweep_cplx(a[0], b[0]);
-        y0[d] = sweep_cplx(c[0], e[0]);
-        x1[d] = sweep_cplx(a[1], b[1]);
-        y1[d] = sweep_cplx(c[1], e[1]);
-        /* |l|^2 above LMAX^2, or NAN */
-        bad |= !(f[0] <= SWEEP_TREE_LMAX * SWEEP_TREE_LMAX) ? 1 : 0;
-        bad |= !(f[1] <= SWEEP_TREE_LMAX * SWEEP_TREE_LMAX) ? 2 : 0;
-    }
-    return bad;
-}
-#else
-/* Without the vector extension: every order by the pivoting solve. */
-int sweep_solve_tree2(const sweep *s, double w0, double w1, const double complex *u0,
-                      const double complex *u1, int tq, double amp_nm, double complex *x0,
-                      double complex *y0, double complex *x1, double complex *y1)
-{
-    (void)s; (void)w0; (void)w1; (void)u0; (void)u1; (void)tq; (void)amp_nm;
-    (void)x0; (void)y0; (void)x1; (void)y1;
-    return 3;
-}
 #endif
+    return tree_base(s, w, u, tq, amp_nm, x, y);
+}
 
 /* The permuted matrices and the columns of each row's entries. */
 void sweep_shaft_pattern(sweep *s)
