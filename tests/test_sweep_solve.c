@@ -9,7 +9,11 @@
  *  - at a clamped branch's own resonance (the first leaf's pivot 0) the
  *    order is flagged for the pivoting solve, and the sweep's solution of
  *    every order at that speed (tree, flagged order re-solved, ring added
- *    by the rank-one update) still agrees with zgesv on the full model.
+ *    by the rank-one update) still agrees with zgesv on the full model;
+ *  - the thermal loop's film power as a rational function of the link
+ *    coefficient (sweep.c: power_form) against the power of zgesv's
+ *    solution of the full model with the ring at that coefficient, and
+ *    against the ring's update order by order.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -223,11 +227,77 @@ static void test_flagged_order_resolved(void **state)
     free(e);
 }
 
+/* sum over orders of c w^2 |theta_h - theta_r|^2 / 2 of zgesv's solution of
+ * the full model (the ring on its link c) at full load */
+static double power_zgesv(const cd_engine *e, double rpm, double c, int n_ord)
+{
+    cd_model *m = calloc(1, sizeof *m);
+    cd_response *r = calloc(1, sizeof *r);
+    double complex th[CD_MAX_MASS];
+    double p = 0.0;
+    cd_err err;
+    int k, c1, dh, dr;
+    assert_non_null(m);
+    assert_non_null(r);
+    assert_int_equal(model_build(e, CD_RING_FREE, c, m, &err), 0);
+    dh = m->dof_of_mass[e->damper.housing];
+    dr = m->dof_of_mass[e->damper.ring];
+    r->speed_rpm = rpm;
+    r->n_orders = n_ord;
+    for (c1 = 0; c1 < e->n_cyl; ++c1) {
+        r->cyl_load[c1] = 1.0;
+    }
+    assert_int_equal(response_torques(e, m, r, &err), 0);
+    for (k = 0; k < n_ord; ++k) {
+        double w = 0.5 * (k + 1) * rpm * CD_PI / 30.0, a;
+        assert_int_equal(response_harmonic(m, w, r->torque_in[k], th), 0);
+        a = cabs(th[dh] - th[dr]);
+        p += 0.5 * c * w * w * a * a;
+    }
+    free(r);
+    free(m);
+    return p;
+}
+
+static void test_film_power_form(void **state)
+{
+    static const double rpm[] = {600.0, 1013.0, 1490.0, 1875.0, 2300.0};
+    static const double c[] = {2.0, 48.0, 400.0, 5000.0, 1e5};
+    cd_engine *e = sc_load_engine(SC_RUBY);
+    sweep *s = sc_sweep(e, 1.0, 0, 25.0);
+    sweep_result *res = calloc(1, sizeof *res);
+    const int n_ord = (int)(2.0 * e->max_order);
+    double worst_ref = 0.0, worst_dir = 0.0;
+    cd_err err;
+    int i, j;
+    (void)state;
+    assert_non_null(s);
+    assert_non_null(res);
+    assert_true(e->oil.shear_modulus_pa <= 0.0); /* a Newtonian oil: the form is used */
+    for (i = 0; i < 5; ++i) {
+        assert_int_equal(sweep_point(s, rpm[i], res, &err), 0);
+        for (j = 0; j < 5; ++j) {
+            double fast = sweep_film_power(s, c[j], 0), direct = sweep_film_power(s, c[j], 1);
+            double ref = power_zgesv(e, rpm[i], c[j], n_ord);
+            worst_ref = fmax(worst_ref, fabs(fast - ref) / ref);
+            worst_dir = fmax(worst_dir, fabs(fast - direct) / direct);
+        }
+    }
+    printf("  film power's rational form, 5 speeds x 5 coefficients: against zgesv %.2e, "
+           "against the update order by order %.2e\n", worst_ref, worst_dir);
+    assert_true(worst_ref < 1e-9);
+    assert_true(worst_dir < 1e-12);
+    free(res);
+    sweep_free(s);
+    free(e);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_tree_vs_zgesv),
         cmocka_unit_test(test_flagged_order_resolved),
+        cmocka_unit_test(test_film_power_form),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

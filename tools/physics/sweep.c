@@ -125,6 +125,7 @@ sweep *sweep_new(const cd_engine *e, const sweep_opts *o, cd_err *err)
     sweep_crank_ends(e, &s->nose, &s->fly);
     sweep_fft_init(&s->fft);
     s->speed_rpm = -1.0;
+    s->p_speed_rpm = -1.0;
     return s;
 }
 
@@ -342,6 +343,61 @@ static double film_power_w(const sweep *s, sweep_link lk)
     return p;
 }
 
+/* The film's power as a rational function of c for a Newtonian link
+ * l = i w c: with d_r = -w^2 J_r + i w c_abs the ring's own stiffness, the
+ * film's twist theta_h - theta_r = x_h d_r / D with
+ * D = d_r + l (1 + d_r y_h) (sweep.h's rank-one update written out), so
+ * per order w c w |x_h d_r|^2 / (2 |D|^2) with
+ * |D|^2 = |d_r|^2 + c 2 Re(d_r conj(b)) + c^2 |b|^2, b = i w (1 + d_r y_h):
+ * the coefficients once per speed, then an evaluation costs one division
+ * per order. */
+static void power_form(sweep *s)
+{
+    double omega = s->speed_rpm * 2.0 * CD_PI / 60.0;
+    int k;
+    for (k = 0; k < s->o.n_orders; ++k) {
+        double w = 0.5 * (double)(k + 1) * omega;
+        double drr = -w * w * s->j_ring_kgm2, dri = w * s->c_ring_abs_nms_per_rad;
+        double xr = creal(s->x[k][s->h]), xi = cimag(s->x[k][s->h]);
+        double yr = creal(s->y[k][s->h]), yi = cimag(s->y[k][s->h]);
+        /* b = i w (1 + d_r y_h) */
+        double er = 1.0 + (drr * yr - dri * yi), ei = drr * yi + dri * yr;
+        double br = -w * ei, bi = w * er, ad = drr * drr + dri * dri;
+        s->pn[k] = 0.5 * w * w * (xr * xr + xi * xi) * ad;
+        s->pa[k] = ad;
+        s->pb[k] = 2.0 * (drr * br + dri * bi);
+        s->pc[k] = br * br + bi * bi;
+    }
+    s->p_speed_rpm = s->speed_rpm;
+}
+
+double sweep_film_power(sweep *s, double c_nms_per_rad, int direct)
+{
+    double p = 0.0;
+    int k;
+    if (direct) {
+        sweep_link lk;
+        lk.c = c_nms_per_rad;
+        lk.tau = 0.0;
+        return film_power_w(s, lk);
+    }
+    if (s->p_speed_rpm != s->speed_rpm) {
+        power_form(s);
+    }
+    for (k = 0; k < s->o.n_orders; ++k) {
+        p += s->pn[k] / (s->pa[k] + c_nms_per_rad * (s->pb[k] + c_nms_per_rad * s->pc[k]));
+    }
+    return c_nms_per_rad * p;
+}
+
+/* The film's power at a steady oil temperature: a Newtonian film's by the
+ * rational form, a Maxwell film's order by order. */
+static double power_at(sweep *s, double temp_degc)
+{
+    return s->e->oil.shear_modulus_pa > 0.0 ? film_power_w(s, link_at(s, temp_degc))
+                                            : sweep_film_power(s, link_c(s, temp_degc), 0);
+}
+
 /* theta at every engine mass (NAN phasor for absent ones) per order; the
  * ring's update x - (z theta_h) y in real arithmetic (finite operands: no
  * C99 Annex G recovery, no __muldc3). */
@@ -427,7 +483,7 @@ static void thermal(sweep *s, sweep_result *res)
     int it = 0;
 
     res->temp_clamped = 0;
-#define F(t, pw) ((pw) = film_power_w(s, link_at(s, t)), ++it, g * (t) - g * t0 - (pw))
+#define F(t, pw) ((pw) = power_at(s, t), ++it, g * (t) - g * t0 - (pw))
     x0 = s->have_warm && s->warm_temp_degc > lo && s->warm_temp_degc < hi ? s->warm_temp_degc : t0;
     f0 = F(x0, p);
     if (f0 <= 0.0) {

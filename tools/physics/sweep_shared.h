@@ -84,6 +84,11 @@ struct sweep_s {
     solve_scratch scratch;   /* of solve2 (sweep.c) */
     double warm_temp_degc;
     int have_warm;
+    /* the film's power P(c) = c sum_k pn[k] / (pa[k] + c (pb[k] + c pc[k]))
+     * of a Newtonian link at the speed of x, y (sweep.c: power_form) */
+    double pn[CD_RESP_MAX_ORDERS], pa[CD_RESP_MAX_ORDERS], pb[CD_RESP_MAX_ORDERS];
+    double pc[CD_RESP_MAX_ORDERS];
+    double p_speed_rpm;      /* of pn..pc; -1: none */
 };
 
 /* The DOFs of s->shaft ordered for a narrow band (s->perm, s->iperm), the
@@ -133,6 +138,12 @@ void sweep_k_block_extremes(const sweep_fft *f, const double *x, double *bmax, d
 void sweep_k_diff(const sweep_fft *f, const double *a, const double *b, double *out);
 /* bit i: sign * xb[i] > thr, i < SWEEP_BLOCK */
 unsigned sweep_k_above(const sweep_fft *f, const double *xb, double sign, double thr);
+
+/* The damper film's dissipation (W) at link coefficient c (a Newtonian
+ * film) at the speed last solved: by the rational form in c (sweep.c:
+ * power_form), or with direct non-zero by the ring's update order by order
+ * (the thermal loop's with a Maxwell oil). */
+double sweep_film_power(sweep *s, double c_nms_per_rad, int direct);
 
 /* The peaks of one case (cs: 0 the first, 1 the case without the ring) from
  * th (per order per mass) into res: angles, twists, section torques and
