@@ -378,7 +378,7 @@ static void test_peaks_bare_torque_vs_dense(void **state)
 /* sweep_fmt_g against the C library's printf on doubles of every magnitude
  * the CSV meets and beyond (1e-30 .. 1e30, both signs, some rounded to a
  * few decimals so that ties of the decimal rounding occur), precision 6 and
- * 4, byte for byte. */
+ * 4 (the CSV's), then every precision 1 .. 15, byte for byte. */
 static void test_fmt_vs_printf(void **state)
 {
     unsigned long seed = 5;
@@ -387,7 +387,7 @@ static void test_fmt_vs_printf(void **state)
     (void)state;
     for (i = 0; i < 200000; ++i) {
         double m = urand(&seed), v = m * pow(10.0, (double)(lcg(&seed) % 61) - 30.0);
-        int prec = (lcg(&seed) & 1) ? 6 : 4;
+        int prec = i < 100000 ? ((lcg(&seed) & 1) ? 6 : 4) : 1 + (int)(lcg(&seed) % 15);
         if (lcg(&seed) % 5 == 0) {
             v = round(v * 1e4) / 1e4;
         }

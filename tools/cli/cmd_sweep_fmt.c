@@ -11,6 +11,7 @@
 #include "cmd_sweep_shared.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -19,12 +20,26 @@ static const double pow10_exact[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6, 
                                        1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                        1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
+/* "00" "01" .. "99" */
+static const char digit_pairs[201] = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+                                     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+                                     "8081828384858687888990919293949596979899";
+
 /* the prec digits of |v| rounded and its decimal exponent; -1: ask snprintf */
 static int digits(double a, int prec, long *mant, int *exp10)
 {
     int be, e, tries;
-    (void)frexp(a, &be); /* a in [2^(be-1), 2^be): e within one of floor(log10 a) */
-    e = (int)floor((double)(be - 1) * 0.30102999566398120);
+    uint64_t bits;
+    memcpy(&bits, &a, sizeof bits);
+    be = (int)((bits >> 52) & 0x7ff);
+    if (be == 0) {
+        (void)frexp(a, &be); /* subnormal */
+    } else {
+        be -= 1022; /* frexp's exponent: a in [2^(be-1), 2^be) */
+    }
+    /* e within one of floor(log10 a) (the truncation towards zero of a
+     * negative product is corrected by the loop below) */
+    e = (int)((double)(be - 1) * 0.30102999566398120);
     for (tries = 0; tries < 4; ++tries) {
         int k = prec - 1 - e;
         double sc, fl, fr;
@@ -40,7 +55,7 @@ static int digits(double a, int prec, long *mant, int *exp10)
             --e;
             continue;
         }
-        fl = floor(sc);
+        fl = (double)(long long)sc; /* 1 <= sc < 10^15: the truncation is the floor */
         fr = sc - fl;
         /* sc is within half an ulp (< 1e-9 here) of the exact product */
         if (fabs(fr - 0.5) < 1e-6) {
@@ -69,9 +84,15 @@ int sweep_fmt_g(char *out, double v, int prec)
     if (v < 0.0) {
         *p++ = '-';
     }
-    for (i = prec - 1; i >= 0; --i) {
-        d[i] = (char)('0' + mant % 10);
-        mant /= 10;
+    /* two digits at a time from the table of 00 .. 99 */
+    for (i = prec - 1; i >= 1; i -= 2) {
+        const int r = (int)(mant % 100);
+        mant /= 100;
+        d[i] = digit_pairs[2 * r + 1];
+        d[i - 1] = digit_pairs[2 * r];
+    }
+    if (i == 0) {
+        d[0] = (char)('0' + mant);
     }
     for (last = prec - 1; last > 0 && d[last] == '0'; --last) {
     }

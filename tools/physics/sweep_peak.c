@@ -413,8 +413,10 @@ static void stress_peaks(const sweep *s, double complex th[][CD_MAX_MASS], int c
         res->stress_amp_pa[cs][j] = res->torque_amp_nm[cs][j] * f;
         res->max_stress_pa[cs] = fmax(res->max_stress_pa[cs], res->stress_amp_pa[cs][j]);
         for (k = 0; k < s->o.n_orders; ++k) {
-            res->order_stress_pa[cs][k] = fmax(res->order_stress_pa[cs][k],
-                                               f * c->stiffness_nm_per_rad * mag(th[k][c->a] - th[k][c->b]));
+            /* finite values: the larger, as fmax, without its call */
+            double v = f * c->stiffness_nm_per_rad * mag(th[k][c->a] - th[k][c->b]);
+            double *o = &res->order_stress_pa[cs][k];
+            *o = v > *o ? v : *o;
         }
     }
 }
