@@ -12,22 +12,28 @@ ini=$3
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-echo "machine: $(uname -m), $(grep -m1 'model name' /proc/cpuinfo 2>/dev/null | sed 's/.*: //'), $(nproc) cores"
+avx=no
+grep -qw avx /proc/cpuinfo 2>/dev/null && avx=yes
+echo "machine: $(uname -m), $(grep -m1 'model name' /proc/cpuinfo 2>/dev/null | sed 's/.*: //'), $(nproc) cores, AVX $avx (the sweep's four-lane path)"
 echo "compiler: $(${CC:-gcc} --version | head -n 1)"
+echo "load average before the timings: $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null) (1, 5, 15 min; other processes share the cores)"
 echo
 
-ms() { # mean wall time in ms of N runs of a command
+ms() { # median wall time in ms of N runs of a command (robust to another process's burst)
   n=$1; shift
-  t0=$(date +%s%N)
   i=0
-  while [ $i -lt "$n" ]; do "$@" > /dev/null 2>&1; i=$((i + 1)); done
-  t1=$(date +%s%N)
-  echo $(( (t1 - t0) / n / 1000 )) | awk '{ printf "%.2f", $1 / 1000 }'
+  while [ $i -lt "$n" ]; do
+    t0=$(date +%s%N)
+    "$@" > /dev/null 2>&1
+    t1=$(date +%s%N)
+    echo $((t1 - t0))
+    i=$((i + 1))
+  done | sort -n | awk '{ t[NR] = $1 } END { m = NR % 2 ? t[(NR + 1) / 2] : (t[NR / 2] + t[NR / 2 + 1]) / 2; printf "%.2f", m / 1e6 }'
 }
-echo "host commands on $ini (mean of 20 runs)"
+echo "host commands on $ini (wall time, the median of 20 runs; of 11 for the sweeps, 3 for doe and fatigue, 1 for calibrate)"
 echo "  crankdamp modes        $(ms 20 "$cd_bin" modes "$ini") ms"
 echo "  crankdamp tables       $(ms 20 "$cd_bin" tables "$ini" -o "$tmp" --quiet) ms"
-echo "  crankdamp sweep        $(ms 5 "$cd_bin" sweep "$ini") ms (600..2300 rpm, 25 rpm steps, load schedule)"
+echo "  crankdamp sweep        $(ms 11 "$cd_bin" sweep "$ini") ms (600..2300 rpm, 25 rpm steps, load schedule)"
 # The 1701-point sweep with the thermal fixed point at every speed (target
 # 100 ms); the yardstick is openTorsion's forced response of its 9-mass ICE
 # example, quoted at 4.0 ms per speed point and measured at 3.4 ms on the
@@ -35,14 +41,14 @@ echo "  crankdamp sweep        $(ms 5 "$cd_bin" sweep "$ini") ms (600..2300 rpm,
 # same 9 masses (tests/bench/ice9_mass_elastic.csv, driven by --torque).
 for mode in schedule full; do
   case $mode in schedule) extra="" ; what="load schedule" ;; full) extra="--load 1" ; what="full load" ;; esac
-  t=$(ms 5 "$cd_bin" sweep "$ini" --rpm 600:2300:1 $extra)
+  t=$(ms 11 "$cd_bin" sweep "$ini" --rpm 600:2300:1 $extra)
   echo "  crankdamp sweep        $t ms (600..2300 rpm at 1 rpm: 1701 points, $what, thermal fixed point at each;"
   echo "                         $(echo "$t" | awk '{ printf "%.0f", 1000 * $1 / 1701 }') us per point wall on $(nproc) cores; target 100 ms)"
 done
-t=$(ms 5 "$cd_bin" sweep "$ini" --rpm 600:2300:1 --criticals)
+t=$(ms 11 "$cd_bin" sweep "$ini" --rpm 600:2300:1 --criticals)
 echo "  crankdamp sweep        $t ms (the same on the schedule with --criticals: the analysis without the 3 MB CSV)"
 ice=$(dirname "$0")/../../tests/bench/ice9_mass_elastic.csv
-t=$(ms 5 "$cd_bin" sweep "$ice" --rpm 1000:2550:1 --torque crank1:100)
+t=$(ms 11 "$cd_bin" sweep "$ice" --rpm 1000:2550:1 --torque crank1:100)
 echo "  crankdamp sweep        $t ms (openTorsion's 9-mass ICE train, 1000..2550 rpm at 1 rpm: 1551 points, 48 orders;"
 echo "                         $(echo "$t" | awk '{ printf "%.0f", 1000 * $1 / 1551 }') us per point wall, against openTorsion's 4000 us quoted, 3400 measured)"
 echo "  crankdamp frf          $(ms 20 "$cd_bin" frf "$ini" --at damper_housing --freq 1:3000:0.5) ms (1..3000 Hz, 0.5 Hz steps; target 50 ms)"
