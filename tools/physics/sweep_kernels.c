@@ -251,17 +251,84 @@ static void block_extremes(const double *x, double *bmax, double *bmin)
     }
 }
 
-void sweep_k_block_extremes(const sweep_fft *f, const double *x, double *bmax, double *bmin)
+/* the first place of the value v among the n of a (n a multiple of 4; -1:
+ * none, a NAN), by AVX's comparisons */
+#if SWEEP_AVX
+SWEEP_AVX_ATTR static int first_equal_avx(const double *a, int n, double v)
 {
+    const __m256d vv = _mm256_set1_pd(v);
+    int i;
+    for (i = 0; i < n; i += 4) {
+        int m = _mm256_movemask_pd(_mm256_cmp_pd(_mm256_loadu_pd(a + i), vv, _CMP_EQ_OQ));
+        if (m != 0) {
+            return i + __builtin_ctz((unsigned)m);
+        }
+    }
+    return -1;
+}
+
+/* the largest (sign 1) or smallest (-1) of the n values of a (n a multiple of 4) */
+SWEEP_AVX_ATTR static double extreme_avx(const double *a, int n, double sign)
+{
+    __m256d m = _mm256_loadu_pd(a);
+    __m128d l;
+    double t[2];
+    int i;
+    for (i = 4; i < n; i += 4) {
+        __m256d v = _mm256_loadu_pd(a + i);
+        m = sign > 0.0 ? _mm256_max_pd(m, v) : _mm256_min_pd(m, v);
+    }
+    l = sign > 0.0 ? _mm_max_pd(_mm256_castpd256_pd128(m), _mm256_extractf128_pd(m, 1))
+                   : _mm_min_pd(_mm256_castpd256_pd128(m), _mm256_extractf128_pd(m, 1));
+    _mm_storeu_pd(t, l);
+    return sign > 0.0 ? (t[1] > t[0] ? t[1] : t[0]) : (t[1] < t[0] ? t[1] : t[0]);
+}
+#endif
+
+void sweep_k_extremes(const sweep_fft *f, const double *x, double *bmax, double *bmin, int *imax,
+                      int *imin)
+{
+    int b, ia = 0, ib = 0;
+    double xmax, xmin;
 #if SWEEP_AVX
     if (f->avx) {
+        int ja, jb;
         block_extremes_avx(x, bmax, bmin);
-        return;
+        /* the first block holding the extreme, then its first sample of it
+         * (the generic loops' places); a NAN: those loops */
+        xmax = extreme_avx(bmax, NS / SWEEP_BLOCK, 1.0);
+        xmin = extreme_avx(bmin, NS / SWEEP_BLOCK, -1.0);
+        ja = first_equal_avx(bmax, NS / SWEEP_BLOCK, xmax);
+        jb = first_equal_avx(bmin, NS / SWEEP_BLOCK, xmin);
+        if (ja >= 0 && jb >= 0) {
+            ia = first_equal_avx(x + ja * SWEEP_BLOCK, SWEEP_BLOCK, xmax);
+            ib = first_equal_avx(x + jb * SWEEP_BLOCK, SWEEP_BLOCK, xmin);
+            if (ia >= 0 && ib >= 0) {
+                *imax = ja * SWEEP_BLOCK + ia;
+                *imin = jb * SWEEP_BLOCK + ib;
+                return;
+            }
+        }
+        ia = ib = 0;
+    } else {
+        block_extremes(x, bmax, bmin);
     }
 #else
     (void)f;
-#endif
     block_extremes(x, bmax, bmin);
+#endif
+    for (b = 1; b < NS / SWEEP_BLOCK; ++b) {
+        ia = bmax[b] > bmax[ia] ? b : ia;
+        ib = bmin[b] < bmin[ib] ? b : ib;
+    }
+    xmax = bmax[ia];
+    xmin = bmin[ib];
+    for (ia *= SWEEP_BLOCK; ia < NS - 1 && x[ia] != xmax; ++ia) {
+    }
+    for (ib *= SWEEP_BLOCK; ib < NS - 1 && x[ib] != xmin; ++ib) {
+    }
+    *imax = ia;
+    *imin = ib;
 }
 
 #if SWEEP_AVX

@@ -207,12 +207,19 @@ static double search(const sweep_fft *f, const sweep_series *z, int n_orders, co
     double th_b, r_b, best = refine(f, z, n_orders, x, NS, iext, sign, nm, &th_b, &r_b);
     double thr = fmax(sign * x[iext], best) - bound;
     int b, i;
-    for (b = 0; b < NS / BLOCK; ++b) {
+    /* the blocks above the threshold as it stands here (it only rises) */
+    unsigned mb = sweep_k_above(f, bext, sign, thr);
+    for (; mb != 0u; mb &= mb - 1u) {
+        unsigned m;
+        b = 0;
+        while (!(mb & (1u << b))) {
+            ++b;
+        }
         if (!(sign * bext[b] > thr)) {
             continue;
         }
         /* the samples above the threshold (as it stands here), by a mask */
-        unsigned m = sweep_k_above(f, x + b * BLOCK, sign, thr);
+        m = sweep_k_above(f, x + b * BLOCK, sign, thr);
         for (; m != 0u; m &= m - 1u) {
             double th_c, r_c, v;
             int j = 0;
@@ -245,19 +252,9 @@ static double peak_refined(const sweep_fft *f, const sweep_series *z, int n_orde
                            const double *x)
 {
     const sweep_norms nm = sweep_k_norms(f, z, n_orders);
-    double bmax[NS / BLOCK], bmin[NS / BLOCK], xmax, xmin;
-    int b, imax = 0, imin = 0;
-    sweep_k_block_extremes(f, x, bmax, bmin);
-    for (b = 1; b < NS / BLOCK; ++b) {
-        imax = bmax[b] > bmax[imax] ? b : imax;
-        imin = bmin[b] < bmin[imin] ? b : imin;
-    }
-    xmax = bmax[imax];
-    xmin = bmin[imin];
-    for (imax *= BLOCK; imax < NS - 1 && x[imax] != xmax; ++imax) {
-    }
-    for (imin *= BLOCK; imin < NS - 1 && x[imin] != xmin; ++imin) {
-    }
+    double bmax[NS / BLOCK], bmin[NS / BLOCK];
+    int imax, imin;
+    sweep_k_extremes(f, x, bmax, bmin, &imax, &imin);
     return 0.5 * (search(f, z, n_orders, x, bmax, imax, 1.0, &nm) +
                   search(f, z, n_orders, x, bmin, imin, -1.0, &nm));
 }

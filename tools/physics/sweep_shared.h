@@ -132,11 +132,14 @@ sweep_norms sweep_k_norms(const sweep_fft *f, const sweep_series *z, int n_order
  * p[j] = e^{i (j + 1) th / 2}: sum[m][j] over the orders k = j mod 4 */
 void sweep_k_series_sums(const sweep_fft *f, const sweep_series *z, int n_orders, double p[4][2],
                          double sum[5][4]);
-/* the largest and smallest sample of each block of SWEEP_BLOCK */
-void sweep_k_block_extremes(const sweep_fft *f, const double *x, double *bmax, double *bmin);
+/* the largest and smallest sample of each block of SWEEP_BLOCK, and the
+ * first places of the largest and of the smallest sample */
+void sweep_k_extremes(const sweep_fft *f, const double *x, double *bmax, double *bmin, int *imax,
+                      int *imin);
 /* out = a - b, NS samples */
 void sweep_k_diff(const sweep_fft *f, const double *a, const double *b, double *out);
-/* bit i: sign * xb[i] > thr, i < SWEEP_BLOCK */
+/* bit i: sign * xb[i] > thr, i < SWEEP_BLOCK (NS / SWEEP_BLOCK = SWEEP_BLOCK:
+ * the samples of a block, or the blocks' extremes) */
 unsigned sweep_k_above(const sweep_fft *f, const double *xb, double sign, double thr);
 
 /* The damper film's dissipation (W) at link coefficient c (a Newtonian
