@@ -73,7 +73,8 @@ typedef struct {
     const cmd_opts *o;
     const sweep_opts *so;
     sweep *s;            /* this worker's own */
-    sweep_result *chunk_res; /* the results of one chunk (without x->res) */
+    sweep_result *res1;  /* the results of one speed (without x->res) */
+    char *text;          /* the rows of one chunk (with x->chunk_text) */
     pthread_mutex_t *lock;
     int *next_chunk, *failed;
     cd_err err;
@@ -81,22 +82,18 @@ typedef struct {
 } worker;
 
 /* The CSV rows of chunk c, formed on the worker's thread (the text does not
- * depend on which one) from the results r of its speeds: into
- * x->chunk_text[c], in one block sized for the longest rows. */
-static int chunk_rows(run *x, int c, const sweep_result *r)
+ * depend on which one) row by row in its scratch w->text, then kept in a
+ * block of their own size (a heap block, whose release at the end costs no
+ * unmapping): into x->chunk_text[c]. */
+static int chunk_keep(run *x, int c, const char *text, size_t len)
 {
-    const int p0 = c * SWEEP_CHUNK, p1 = p0 + SWEEP_CHUNK < x->n_pt ? p0 + SWEEP_CHUNK : x->n_pt;
-    char *buf = malloc((size_t)(p1 - p0) * sweep_out_row_max(x)), *q;
-    int p;
+    char *buf = malloc(len > 0 ? len : 1);
     if (buf == NULL) {
         return -1;
     }
-    q = buf;
-    for (p = p0; p < p1; ++p) {
-        q = sweep_out_csv_row(x, &r[p - p0], q);
-    }
+    memcpy(buf, text, len);
     x->chunk_text[c] = buf;
-    x->chunk_len[c] = (size_t)(q - buf);
+    x->chunk_len[c] = len;
     return 0;
 }
 
@@ -105,7 +102,7 @@ static void *work(void *arg)
     worker *w = arg;
     w->rc = 0;
     for (;;) {
-        sweep_result *r;
+        char *q;
         int c, p;
         pthread_mutex_lock(w->lock);
         c = *w->failed ? -1 : (*w->next_chunk)++;
@@ -113,19 +110,22 @@ static void *work(void *arg)
         if (c < 0 || c * SWEEP_CHUNK >= w->x->n_pt) {
             break;
         }
-        /* the results of the chunk's speeds: every speed's with --criticals,
-         * else the worker's buffer of one chunk */
-        r = w->x->res != NULL ? w->x->res + c * SWEEP_CHUNK : w->chunk_res;
+        /* each speed's results: kept for every speed with --criticals, else
+         * in the worker's one, its row formed at once */
+        q = w->text;
         sweep_restart(w->s);
         for (p = c * SWEEP_CHUNK; p < w->x->n_pt && p < (c + 1) * SWEEP_CHUNK; ++p) {
-            sweep_result *rp = &r[p - c * SWEEP_CHUNK];
+            sweep_result *rp = w->x->res != NULL ? &w->x->res[p] : w->res1;
             if (sweep_point(w->s, w->o->from + (double)p * w->o->step, rp, &w->err) != 0) {
                 w->rc = -1;
                 break;
             }
             sweep_out_summary(w->x, rp, &w->x->sum[p]);
+            if (q != NULL) {
+                q = sweep_out_csv_row(w->x, rp, q);
+            }
         }
-        if (w->rc == 0 && w->x->chunk_text != NULL && chunk_rows(w->x, c, r) != 0) {
+        if (w->rc == 0 && q != NULL && chunk_keep(w->x, c, w->text, (size_t)(q - w->text)) != 0) {
             cd_err_set(&w->err, "", 0, "", "out of memory");
             w->rc = -1;
         }
@@ -201,8 +201,12 @@ static int solve_all(run *x, const cd_engine *e, const cmd_opts *o, const sweep_
         w[i].next_chunk = &next;
         w[i].failed = &failed;
         w[i].s = i == 0 ? s : sweep_new(e, so, &w[i].err);
-        w[i].chunk_res = x->res == NULL ? calloc(SWEEP_CHUNK, sizeof *w[i].chunk_res) : NULL;
-        if (w[i].s == NULL || (x->res == NULL && w[i].chunk_res == NULL)) {
+        w[i].res1 = x->res == NULL ? calloc(1, sizeof *w[i].res1) : NULL;
+        w[i].text = x->chunk_text != NULL ? malloc(SWEEP_CHUNK * sweep_out_row_max(x)) : NULL;
+        if (w[i].s == NULL || (x->res == NULL && w[i].res1 == NULL) ||
+            (x->chunk_text != NULL && w[i].text == NULL)) {
+            free(w[i].res1);
+            free(w[i].text);
             if (i == 0) {
                 cd_err_set(err, "", 0, "", "out of memory");
                 pthread_mutex_destroy(&lock);
@@ -238,7 +242,8 @@ static int solve_all(run *x, const cd_engine *e, const cmd_opts *o, const sweep_
         if (i > 0) {
             sweep_free(w[i].s);
         }
-        free(w[i].chunk_res);
+        free(w[i].res1);
+        free(w[i].text);
     }
     pthread_mutex_destroy(&lock);
     return rc;
