@@ -332,10 +332,10 @@ void sweep_k_extremes(const sweep_fft *f, const double *x, double *bmax, double 
 }
 
 #if SWEEP_AVX
-SWEEP_AVX_ATTR static void diff_avx(const double *a, const double *b, double *out)
+SWEEP_AVX_ATTR static void diff_avx(const double *a, const double *b, double *out, int n)
 {
     int i;
-    for (i = 0; i < NS; i += 4) {
+    for (i = 0; i < n; i += 4) {
         _mm256_storeu_pd(out + i, _mm256_sub_pd(_mm256_loadu_pd(a + i), _mm256_loadu_pd(b + i)));
     }
 }
@@ -344,16 +344,21 @@ SWEEP_AVX_ATTR static void diff_avx(const double *a, const double *b, double *ou
 /* out = a - b, sample by sample */
 void sweep_k_diff(const sweep_fft *f, const double *a, const double *b, double *out)
 {
+    sweep_k_sub(f, a, b, out, NS);
+}
+
+void sweep_k_sub(const sweep_fft *f, const double *a, const double *b, double *out, int n)
+{
     int i;
 #if SWEEP_AVX
     if (f->avx) {
-        diff_avx(a, b, out);
+        diff_avx(a, b, out, n);
         return;
     }
 #else
     (void)f;
 #endif
-    for (i = 0; i < NS; i += SWEEP_LANES) {
+    for (i = 0; i < n; i += SWEEP_LANES) {
         sweep_lane x, y;
         LANE_LOAD(x, a + i);
         LANE_LOAD(y, b + i);

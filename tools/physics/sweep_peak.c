@@ -8,12 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* |z| without hypot's care for overflow (amplitudes are far from it) */
-static double mag(double complex z)
-{
-    return sqrt(creal(z) * creal(z) + cimag(z) * cimag(z));
-}
-
 /* cos and sin of th / 2: the nearest sample's from the table (f->hc,
  * f->hs), turned by the rest, |x| <= pi / NS, whose cos and sin are their
  * Taylor polynomials to x^8 and x^9 (the remainder below x^10 / 10!, under
@@ -288,36 +282,46 @@ static void mass_series(double complex th[][CD_MAX_MASS], int i, int n_orders, s
 
 /* The series of every present mass into s->sig[0..nl) and of the J-weighted
  * mean angle of the shaft into s->sig[nl], all synthesised (two to a
- * transform) into v[mass] and the mean into v[n_mass]; present[] and
- * list[0..*nl) name the masses with a phasor. */
-static void synth_angles(sweep *s, double complex th[][CD_MAX_MASS], double (*v)[NS],
-                         int *present, int *list, int *nl_out, int cs, sweep_result *res)
+ * transform) into v[mass] and the mean into v[n_mass]; slot[mass] is the
+ * place of its series (-1: absent, no phasor) and list[0..*nl) the masses
+ * with one. */
+static void synth_angles(sweep *s, double complex th[][CD_MAX_MASS], double (*v)[NS], int *slot,
+                         int *list, int *nl_out, int cs, sweep_result *res)
 {
     const cd_engine *e = s->e;
     const int K = s->o.n_orders;
     sweep_series *sig = s->sig, *zm;
     double *out[CD_MAX_MASS + 2];
-    int nl = 0, i, k, j;
+    int nl = 0, i, k, j, d;
     for (i = 0; i < e->n_mass; ++i) {
-        present[i] = !isnan(creal(th[0][i]));
+        slot[i] = -1;
         res->angle_amp_rad[cs][i] = NAN;
         res->twist_amp_rad[cs][i] = NAN;
-        if (present[i]) {
+        if (!isnan(creal(th[0][i]))) {
             mass_series(th, i, K, &sig[nl]);
             out[nl] = v[i];
+            slot[i] = nl;
             list[nl++] = i;
         }
     }
+    /* the mean: each order's sum over the DOFs in their order (as the sum
+     * of J th per order, the same bits), mass by mass over the orders */
     zm = &sig[nl];
     for (k = 0; k < K; ++k) {
-        double complex m = 0.0;
-        int d;
-        for (d = 0; d < s->shaft.n; ++d) {
-            m += s->shaft.j_kgm2[d] * th[k][s->shaft.mass_of_dof[d]];
+        zm->re[k] = 0.0;
+        zm->im[k] = 0.0;
+    }
+    for (d = 0; d < s->shaft.n; ++d) {
+        const double jd = s->shaft.j_kgm2[d];
+        const sweep_series *z = &sig[slot[s->shaft.mass_of_dof[d]]];
+        for (k = 0; k < K; ++k) {
+            zm->re[k] += jd * z->re[k];
+            zm->im[k] += jd * z->im[k];
         }
-        m /= s->jt_kgm2;
-        zm->re[k] = creal(m);
-        zm->im[k] = cimag(m);
+    }
+    for (k = 0; k < K; ++k) {
+        zm->re[k] /= s->jt_kgm2;
+        zm->im[k] /= s->jt_kgm2;
     }
     sweep_series_pad(zm, K);
     out[nl] = v[e->n_mass];
@@ -329,74 +333,91 @@ static void synth_angles(sweep *s, double complex th[][CD_MAX_MASS], double (*v)
     *nl_out = nl;
 }
 
+/* the values of a series and its zeros after the last order, in fours */
+static int series_len4(int n_orders)
+{
+    return (n_orders + SWEEP_PAD + 3) / 4 * 4;
+}
+
 /* The angle's and the twist's (the angle less the mean angle) peak of every
  * listed mass. */
 static void angle_peaks(sweep *s, double (*v)[NS], const int *list, int nl, int cs,
                         sweep_result *res)
 {
-    const int K = s->o.n_orders;
+    const int K = s->o.n_orders, n4 = series_len4(K);
     const double *mean = v[s->e->n_mass];
     const sweep_series *zm = &s->sig[nl];
     double tmp[NS];
-    int k, j;
+    int j;
     for (j = 0; j < nl; ++j) {
         const double *x = v[list[j]];
         const sweep_series *za = &s->sig[j];
         res->angle_amp_rad[cs][list[j]] = peak_refined(&s->fft, za, K, x);
-        for (k = 0; k < K + SWEEP_PAD; ++k) {
-            s->tw.re[k] = za->re[k] - zm->re[k];
-            s->tw.im[k] = za->im[k] - zm->im[k];
-        }
+        sweep_k_sub(&s->fft, za->re, zm->re, s->tw.re, n4);
+        sweep_k_sub(&s->fft, za->im, zm->im, s->tw.im, n4);
         sweep_k_diff(&s->fft, x, mean, tmp);
         res->twist_amp_rad[cs][list[j]] = peak_refined(&s->fft, &s->tw, K, tmp);
     }
 }
 
-/* The peak of the twist a - b (samples and phasors). */
-static double twist_peak(sweep *s, double complex th[][CD_MAX_MASS], double (*v)[NS], int a,
-                         int b)
+/* The peak of the twist a - b of the masses a, b (their series at slot[a],
+ * slot[b]): samples and phasors, the twist's series left in s->tw. */
+static double twist_peak(sweep *s, double (*v)[NS], const int *slot, int a, int b)
 {
-    const int K = s->o.n_orders;
+    const int K = s->o.n_orders, n4 = series_len4(K);
+    const sweep_series *za = &s->sig[slot[a]], *zb = &s->sig[slot[b]];
     double tmp[NS];
-    int k;
     sweep_k_diff(&s->fft, v[a], v[b], tmp);
-    for (k = 0; k < K; ++k) {
-        double complex d = th[k][a] - th[k][b];
-        s->tw.re[k] = creal(d);
-        s->tw.im[k] = cimag(d);
-    }
-    sweep_series_pad(&s->tw, K);
+    sweep_k_sub(&s->fft, za->re, zb->re, s->tw.re, n4);
+    sweep_k_sub(&s->fft, za->im, zb->im, s->tw.im, n4);
     return peak_refined(&s->fft, &s->tw, K, tmp);
 }
 
-/* The torque of every elastic section between present masses, the crank
- * twist (nose - flywheel) and the nose's amplitude per order. */
-static void section_peaks(sweep *s, double complex th[][CD_MAX_MASS], double (*v)[NS],
-                          const int *present, int cs, sweep_result *res)
+/* The torque of every elastic section between present masses and, where
+ * it has a diameter, its nominal stress per order (the largest over the
+ * sections kept per order, from the twist's phasors), the crank twist
+ * (nose - flywheel) and the nose's amplitude per order. */
+static void section_peaks(sweep *s, double (*v)[NS], const int *slot, int cs, sweep_result *res)
 {
     const cd_engine *e = s->e;
+    const int K = s->o.n_orders;
+    const sweep_series *sn = &s->sig[slot[s->nose]];
     int k, j;
+    for (k = 0; k < K; ++k) {
+        res->order_stress_pa[cs][k] = 0.0;
+    }
     for (j = 0; j < e->n_conn; ++j) {
         const cd_conn *c = &e->conn[j];
         res->torque_amp_nm[cs][j] = NAN;
-        if (c->kind == CD_CONN_VISCOUS || !present[c->a] || !present[c->b]) {
+        if (c->kind == CD_CONN_VISCOUS || slot[c->a] < 0 || slot[c->b] < 0) {
             continue;
         }
-        res->torque_amp_nm[cs][j] = c->stiffness_nm_per_rad * twist_peak(s, th, v, c->a, c->b);
+        res->torque_amp_nm[cs][j] = c->stiffness_nm_per_rad * twist_peak(s, v, slot, c->a, c->b);
+        if (c->diameter_m > 0.0) {
+            /* nominal shear stress of a solid round section, tau = 16 T / (pi d^3) */
+            const double f = c->stress_factor * 16.0 /
+                             (CD_PI * c->diameter_m * c->diameter_m * c->diameter_m);
+            for (k = 0; k < K; ++k) {
+                /* |z| without hypot's care for overflow (amplitudes are far
+                 * from it); finite values: the larger, as fmax, without its call */
+                double t = f * c->stiffness_nm_per_rad *
+                           sqrt(s->tw.re[k] * s->tw.re[k] + s->tw.im[k] * s->tw.im[k]);
+                double *o = &res->order_stress_pa[cs][k];
+                *o = t > *o ? t : *o;
+            }
+        }
     }
-    res->crank_twist_amp_rad[cs] = twist_peak(s, th, v, s->nose, s->fly);
-    for (k = 0; k < s->o.n_orders; ++k) {
-        res->order_amp_rad[cs][k] = mag(th[k][s->nose]);
-        res->order_stress_pa[cs][k] = 0.0;
+    res->crank_twist_amp_rad[cs] = twist_peak(s, v, slot, s->nose, s->fly);
+    for (k = 0; k < K; ++k) {
+        res->order_amp_rad[cs][k] = sqrt(sn->re[k] * sn->re[k] + sn->im[k] * sn->im[k]);
     }
 }
 
-/* The nominal stresses from the section torques, their largest, and the
- * largest section stress per order. */
-static void stress_peaks(const sweep *s, double complex th[][CD_MAX_MASS], int cs, sweep_result *res)
+/* The nominal stresses from the section torques and their largest. */
+static void stress_peaks(const sweep *s, int cs, sweep_result *res)
 {
     const cd_engine *e = s->e;
-    int k, j;
+    int j;
     res->max_stress_pa[cs] = 0.0;
     for (j = 0; j < e->n_conn; ++j) {
         const cd_conn *c = &e->conn[j];
@@ -405,16 +426,9 @@ static void stress_peaks(const sweep *s, double complex th[][CD_MAX_MASS], int c
         if (isnan(res->torque_amp_nm[cs][j]) || !(c->diameter_m > 0.0)) {
             continue;
         }
-        /* nominal shear stress of a solid round section, tau = 16 T / (pi d^3) */
         f = c->stress_factor * 16.0 / (CD_PI * c->diameter_m * c->diameter_m * c->diameter_m);
         res->stress_amp_pa[cs][j] = res->torque_amp_nm[cs][j] * f;
         res->max_stress_pa[cs] = fmax(res->max_stress_pa[cs], res->stress_amp_pa[cs][j]);
-        for (k = 0; k < s->o.n_orders; ++k) {
-            /* finite values: the larger, as fmax, without its call */
-            double v = f * c->stiffness_nm_per_rad * mag(th[k][c->a] - th[k][c->b]);
-            double *o = &res->order_stress_pa[cs][k];
-            *o = v > *o ? v : *o;
-        }
     }
 }
 
@@ -422,13 +436,14 @@ static void stress_peaks(const sweep *s, double complex th[][CD_MAX_MASS], int c
  * of every mass and the mean angle are synthesised (two per transform);
  * the twists, the section torques and the crank twist are linear in them,
  * so they are formed sample by sample from those (exactly the synthesis of
- * their own spectra, without their own transforms). */
+ * their own spectra, without their own transforms), their series order by
+ * order from the masses'. */
 void sweep_peaks(sweep *s, double complex th[][CD_MAX_MASS], int cs, sweep_result *res)
 {
     double (*v)[NS] = s->v; /* the sweep's own scratch: no allocation per speed */
-    int present[CD_MAX_MASS], list[CD_MAX_MASS], nl = 0;
-    synth_angles(s, th, v, present, list, &nl, cs, res);
+    int slot[CD_MAX_MASS], list[CD_MAX_MASS], nl = 0;
+    synth_angles(s, th, v, slot, list, &nl, cs, res);
     angle_peaks(s, v, list, nl, cs, res);
-    section_peaks(s, th, v, present, cs, res);
-    stress_peaks(s, th, cs, res);
+    section_peaks(s, v, slot, cs, res);
+    stress_peaks(s, cs, res);
 }

@@ -136,8 +136,9 @@ void sweep_k_series_sums(const sweep_fft *f, const sweep_series *z, int n_orders
  * first places of the largest and of the smallest sample */
 void sweep_k_extremes(const sweep_fft *f, const double *x, double *bmax, double *bmin, int *imax,
                       int *imin);
-/* out = a - b, NS samples */
+/* out = a - b, NS samples; and n values (n a multiple of 4) */
 void sweep_k_diff(const sweep_fft *f, const double *a, const double *b, double *out);
+void sweep_k_sub(const sweep_fft *f, const double *a, const double *b, double *out, int n);
 /* bit i: sign * xb[i] > thr, i < SWEEP_BLOCK (NS / SWEEP_BLOCK = SWEEP_BLOCK:
  * the samples of a block, or the blocks' extremes) */
 unsigned sweep_k_above(const sweep_fft *f, const double *xb, double sign, double thr);
