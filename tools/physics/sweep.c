@@ -433,6 +433,70 @@ static void thetas(const sweep *s, int with_ring, sweep_link lk, double complex 
     }
 }
 
+/* The series of every mass with a phasor (thetas' values, the same bits)
+ * straight into s->sig[0..*nl) in the order of the masses: slot[mass] its
+ * place (-1: none), list[] the masses. */
+static void case_series(sweep *s, int with_ring, sweep_link lk, int *slot, int *list, int *nl_out)
+{
+    const cd_engine *e = s->e;
+    const int K = s->o.n_orders;
+    double omega = s->speed_rpm * 2.0 * CD_PI / 60.0;
+    double ur[CD_RESP_MAX_ORDERS], ui[CD_RESP_MAX_ORDERS];
+    double complex ring[CD_RESP_MAX_ORDERS];
+    int k, i, nl = 0;
+    for (k = 0; with_ring && k < K; ++k) {
+        double w = 0.5 * (double)(k + 1) * omega;
+        double complex g, z, thh, u;
+        ring_terms(s, w, link_stiffness(s, w, lk), &g, &z);
+        thh = s->x[k][s->h] * recip(1.0 + z * s->y[k][s->h]);
+        u = z * thh;
+        ur[k] = creal(u);
+        ui[k] = cimag(u);
+        ring[k] = g * thh;
+    }
+    for (i = 0; i < e->n_mass; ++i) {
+        const int d = s->shaft.dof_of_mass[i];
+        sweep_series *z = &s->sig[nl];
+        slot[i] = -1;
+        if (i == s->ring ? !with_ring : d < 0) {
+            continue;
+        }
+        if (i == s->ring) {
+            for (k = 0; k < K; ++k) {
+                z->re[k] = creal(ring[k]);
+                z->im[k] = cimag(ring[k]);
+            }
+        } else if (with_ring) {
+            for (k = 0; k < K; ++k) {
+                double xr = creal(s->x[k][d]), xi = cimag(s->x[k][d]);
+                double yr = creal(s->y[k][d]), yi = cimag(s->y[k][d]);
+                z->re[k] = xr - (ur[k] * yr - ui[k] * yi);
+                z->im[k] = xi - (ur[k] * yi + ui[k] * yr);
+            }
+        } else {
+            for (k = 0; k < K; ++k) {
+                z->re[k] = creal(s->x[k][d]);
+                z->im[k] = cimag(s->x[k][d]);
+            }
+        }
+        sweep_series_pad(z, K);
+        slot[i] = nl;
+        list[nl++] = i;
+    }
+    *nl_out = nl;
+}
+
+/* |theta| of mass i per order into amp, from its series (cabs, as of the
+ * phasor) */
+static void order_amps(const sweep *s, const int *slot, int i, double *amp)
+{
+    const sweep_series *z = &s->sig[slot[i]];
+    int k;
+    for (k = 0; k < s->o.n_orders; ++k) {
+        amp[k] = cabs(sweep_cplx(z->re[k], z->im[k]));
+    }
+}
+
 int sweep_theta_at(sweep *s, double speed_rpm, double link_c_nms_per_rad,
                    const cd_model *m_full, double complex theta[][CD_MAX_MASS], cd_err *err)
 {
@@ -537,10 +601,9 @@ static void thermal(sweep *s, sweep_result *res)
 
 int sweep_point(sweep *s, double speed_rpm, sweep_result *res, cd_err *err)
 {
-    double complex (*th)[CD_MAX_MASS] = s->th; /* the sweep's own: no allocation per speed */
     const sweep_link none = {0.0, 0.0};
     sweep_link lk;
-    int k;
+    int slot[CD_MAX_MASS], list[CD_MAX_MASS], nl;
     if (solve_speed(s, speed_rpm, err) != 0) {
         return -1;
     }
@@ -556,19 +619,15 @@ int sweep_point(sweep *s, double speed_rpm, sweep_result *res, cd_err *err)
         thermal(s, res);
         lk.c = res->link_c_nms_per_rad;
         lk.tau = res->link_tau_s;
-        thetas(s, 1, lk, th);
-        sweep_peaks(s, th, 0, res);
-        for (k = 0; k < s->o.n_orders; ++k) {
-            res->housing_order_amp_rad[k] = cabs(th[k][s->e->damper.housing]);
-        }
-        thetas(s, 0, none, th);
-        sweep_peaks(s, th, 1, res);
+        case_series(s, 1, lk, slot, list, &nl);
+        order_amps(s, slot, s->e->damper.housing, res->housing_order_amp_rad);
+        sweep_peaks(s, slot, list, nl, 0, res);
+        case_series(s, 0, none, slot, list, &nl);
+        sweep_peaks(s, slot, list, nl, 1, res);
     } else {
-        thetas(s, 0, none, th);
-        sweep_peaks(s, th, 0, res);
-        for (k = 0; k < s->o.n_orders; ++k) {
-            res->housing_order_amp_rad[k] = cabs(th[k][s->nose]);
-        }
+        case_series(s, 0, none, slot, list, &nl);
+        order_amps(s, slot, s->nose, res->housing_order_amp_rad);
+        sweep_peaks(s, slot, list, nl, 0, res);
     }
     return 0;
 }

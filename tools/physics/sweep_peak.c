@@ -269,40 +269,24 @@ void sweep_peak2(const sweep_fft *f, const double complex *za, const double comp
     }
 }
 
-/* The series of mass i of th (per order per mass) into z. */
-static void mass_series(double complex th[][CD_MAX_MASS], int i, int n_orders, sweep_series *z)
-{
-    int k;
-    for (k = 0; k < n_orders; ++k) {
-        z->re[k] = creal(th[k][i]);
-        z->im[k] = cimag(th[k][i]);
-    }
-    sweep_series_pad(z, n_orders);
-}
-
-/* The series of every present mass into s->sig[0..nl) and of the J-weighted
- * mean angle of the shaft into s->sig[nl], all synthesised (two to a
- * transform) into v[mass] and the mean into v[n_mass]; slot[mass] is the
- * place of its series (-1: absent, no phasor) and list[0..*nl) the masses
- * with one. */
-static void synth_angles(sweep *s, double complex th[][CD_MAX_MASS], double (*v)[NS], int *slot,
-                         int *list, int *nl_out, int cs, sweep_result *res)
+/* The series of the J-weighted mean angle of the shaft into s->sig[nl]
+ * (after the masses' s->sig[0..nl), slot[mass] the place of each, list[]
+ * the masses), and all synthesised (two to a transform) into v[mass] and
+ * the mean into v[n_mass]. */
+static void synth_angles(sweep *s, double (*v)[NS], const int *slot, const int *list, int nl,
+                         int cs, sweep_result *res)
 {
     const cd_engine *e = s->e;
     const int K = s->o.n_orders;
     sweep_series *sig = s->sig, *zm;
     double *out[CD_MAX_MASS + 2];
-    int nl = 0, i, k, j, d;
+    int i, k, j, d;
     for (i = 0; i < e->n_mass; ++i) {
-        slot[i] = -1;
         res->angle_amp_rad[cs][i] = NAN;
         res->twist_amp_rad[cs][i] = NAN;
-        if (!isnan(creal(th[0][i]))) {
-            mass_series(th, i, K, &sig[nl]);
-            out[nl] = v[i];
-            slot[i] = nl;
-            list[nl++] = i;
-        }
+    }
+    for (j = 0; j < nl; ++j) {
+        out[j] = v[list[j]];
     }
     /* the mean: each order's sum over the DOFs in their order (as the sum
      * of J th per order, the same bits), mass by mass over the orders */
@@ -330,7 +314,6 @@ static void synth_angles(sweep *s, double complex th[][CD_MAX_MASS], double (*v)
         sweep_synth2(&s->fft, &sig[j], j + 1 <= nl ? &sig[j + 1] : NULL, K, out[j],
                      j + 1 <= nl ? out[j + 1] : im);
     }
-    *nl_out = nl;
 }
 
 /* the values of a series and its zeros after the last order, in fours */
@@ -432,17 +415,17 @@ static void stress_peaks(const sweep *s, int cs, sweep_result *res)
     }
 }
 
-/* The peaks of one case's signals from th (per order per mass): the angle
+/* The peaks of one case's signals from the masses' series (s->sig[0..nl),
+ * slot and list as synth_angles'): the angle
  * of every mass and the mean angle are synthesised (two per transform);
  * the twists, the section torques and the crank twist are linear in them,
  * so they are formed sample by sample from those (exactly the synthesis of
  * their own spectra, without their own transforms), their series order by
  * order from the masses'. */
-void sweep_peaks(sweep *s, double complex th[][CD_MAX_MASS], int cs, sweep_result *res)
+void sweep_peaks(sweep *s, const int *slot, const int *list, int nl, int cs, sweep_result *res)
 {
     double (*v)[NS] = s->v; /* the sweep's own scratch: no allocation per speed */
-    int slot[CD_MAX_MASS], list[CD_MAX_MASS], nl = 0;
-    synth_angles(s, th, v, slot, list, &nl, cs, res);
+    synth_angles(s, v, slot, list, nl, cs, res);
     angle_peaks(s, v, list, nl, cs, res);
     section_peaks(s, v, slot, cs, res);
     stress_peaks(s, cs, res);

@@ -75,9 +75,8 @@ struct sweep_s {
     double speed_rpm;        /* of x, y */
     double complex x[CD_RESP_MAX_ORDERS][CD_MAX_MASS]; /* A^-1 U */
     double complex y[CD_RESP_MAX_ORDERS][CD_MAX_MASS]; /* A^-1 e_h */
-    /* scratch of one speed (sweep_point, sweep_peaks): the phasors of one
-     * case, the samples and the series of every mass angle and the mean */
-    double complex th[CD_RESP_MAX_ORDERS][CD_MAX_MASS];
+    /* scratch of one speed (sweep_point, sweep_peaks): the samples and the
+     * series of every mass angle and the mean */
     double v[CD_MAX_MASS + 1][NS];
     sweep_series sig[CD_MAX_MASS + 1]; /* the angles' series, the mean's last */
     sweep_series tw;                     /* one twist's */
@@ -150,8 +149,10 @@ unsigned sweep_k_above(const sweep_fft *f, const double *xb, double sign, double
 double sweep_film_power(sweep *s, double c_nms_per_rad, int direct);
 
 /* The peaks of one case (cs: 0 the first, 1 the case without the ring) from
- * th (per order per mass) into res: angles, twists, section torques and
- * stresses, the crank twist, the nose's and the stresses' orders. */
-void sweep_peaks(sweep *s, double complex th[][CD_MAX_MASS], int cs, sweep_result *res);
+ * the series of its masses with a phasor, s->sig[0..nl) (slot[mass]: the
+ * place of its series, -1 none; list[j]: the mass of place j) into res:
+ * angles, twists, section torques and stresses, the crank twist, the
+ * nose's and the stresses' orders. */
+void sweep_peaks(sweep *s, const int *slot, const int *list, int nl, int cs, sweep_result *res);
 
 #endif
