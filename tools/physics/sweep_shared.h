@@ -90,6 +90,11 @@ struct sweep_s {
     double p_speed_rpm;      /* of pn..pc; -1: none */
 };
 
+/* The load at rpm (the option's, else the schedule's), and x = A^-1 U,
+ * y = A^-1 e_h for every order at rpm (sweep_solve.c). */
+double sweep_load_at(const sweep *s, double rpm);
+int sweep_solve_speed(sweep *s, double rpm, cd_err *err);
+
 /* The DOFs of s->shaft ordered for a narrow band (s->perm, s->iperm), the
  * permuted matrices and each row's first and last entry, the band's
  * reach (sweep_solve.c). */

@@ -1,6 +1,7 @@
 /* sweep_solve.c - the shaft's solves of the sweep: the band pattern of
- * its dynamic stiffness and the banded elimination with partial pivoting
- * (see sweep.h; internal: sweep_shared.h) */
+ * its dynamic stiffness and the banded elimination with partial pivoting,
+ * the elimination along its tree (sweep_solve_tree.h) and the solves of
+ * every order at one speed (see sweep.h; internal: sweep_shared.h) */
 #include "sweep_shared.h"
 #include "sweep_lanes.h"
 
@@ -304,3 +305,86 @@ void sweep_shaft_pattern(sweep *s)
     tree_order(s);
 }
 
+/* ---- the solves of one speed (sweep.c's) --------------------------------- */
+
+double sweep_load_at(const sweep *s, double rpm)
+{
+    return s->o.load >= 0.0 ? s->o.load : engine_schedule_load(s->e, rpm);
+}
+
+/* x = A^-1 U and y = A^-1 e_h of order k at w by the banded elimination
+ * with pivoting (the DOFs permuted). */
+static int solve_pivoted(sweep *s, int k, double w, int tq, cd_err *err)
+{
+    const int n = s->shaft.n;
+    solve_scratch *a = &s->scratch;
+    double complex *x = s->x[k], *y = s->y[k];
+    int i;
+    for (i = 0; i < n; ++i) {
+        double complex u = s->r->torque_in[k][s->perm[i]];
+        a->b1r[i] = creal(u);
+        a->b1i[i] = cimag(u);
+        a->b2r[i] = s->perm[i] == s->h ? 1.0 : 0.0;
+        a->b2i[i] = 0.0;
+    }
+    if (tq >= 0) {
+        a->b1r[s->iperm[tq]] += s->o.torque_amp_nm;
+    }
+    if (sweep_solve2(s, w, a) != 0) {
+        return cd_err_set(err, s->e->path, 0, "", "sweep: dynamic stiffness singular at %g rpm, order %g",
+                          s->r->speed_rpm, 0.5 * (double)(k + 1));
+    }
+    for (i = 0; i < n; ++i) {
+        x[s->perm[i]] = a->b1r[i] + I * a->b1i[i];
+        y[s->perm[i]] = a->b2r[i] + I * a->b2i[i];
+    }
+    return 0;
+}
+
+/* x = A^-1 U and y = A^-1 e_h for every order at rpm: two orders at a time
+ * along the shaft's tree (sweep_solve_tree), an order it flags (and every
+ * order of a shaft that is not a tree) by the pivoting elimination. */
+int sweep_solve_speed(sweep *s, double rpm, cd_err *err)
+{
+    const cd_engine *e = s->e;
+    const cd_model *m = &s->shaft;
+    double omega = rpm * 2.0 * CD_PI / 60.0, load = sweep_load_at(s, rpm);
+    int c, k, tq = s->o.torque_mass >= 0 ? m->dof_of_mass[s->o.torque_mass] : -1;
+    const int nl = sweep_tree_lanes(s);
+    cd_response *r = s->r;
+
+    r->speed_rpm = rpm;
+    r->n_orders = s->o.n_orders;
+    for (c = 0; c < e->n_cyl; ++c) {
+        r->cyl_load[c] = load;
+        r->cyl_misfire[c] = (unsigned char)(c + 1 == s->o.misfire);
+    }
+    if (response_torques(e, m, r, err) != 0) {
+        return -1;
+    }
+    for (k = 0; k < r->n_orders; k += nl) {
+        double complex dx[CD_MAX_MASS], dy[CD_MAX_MASS];
+        const double complex *u[SWEEP_TREE_MAX_LANES];
+        double complex *x[SWEEP_TREE_MAX_LANES], *y[SWEEP_TREE_MAX_LANES];
+        double w[SWEEP_TREE_MAX_LANES];
+        int bad = (1 << nl) - 1, l;
+        for (l = 0; l < nl; ++l) {
+            /* past the last order: the last again, its results dropped */
+            const int kl = k + l < r->n_orders ? k + l : r->n_orders - 1;
+            w[l] = 0.5 * (double)(kl + 1) * omega;
+            u[l] = r->torque_in[kl];
+            x[l] = k + l < r->n_orders ? s->x[kl] : dx;
+            y[l] = k + l < r->n_orders ? s->y[kl] : dy;
+        }
+        if (s->tree) {
+            bad = sweep_solve_tree(s, w, u, tq, s->o.torque_amp_nm, x, y);
+        }
+        for (l = 0; l < nl && k + l < r->n_orders; ++l) {
+            if ((bad & (1 << l)) && solve_pivoted(s, k + l, w[l], tq, err) != 0) {
+                return -1;
+            }
+        }
+    }
+    s->speed_rpm = rpm;
+    return 0;
+}
