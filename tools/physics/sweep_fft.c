@@ -181,11 +181,40 @@ SWEEP_AVX_ATTR static void stage4_avx(double *restrict re, double *restrict im)
 #include "sweep_fft_stages.h"
 #endif
 
+#if SWEEP_AVX
+/* The spectrum's bins k0 .. k0 + 3 (and NS - k0 - 3 .. NS - k0) of
+ * sweep_synth2 from orders k0 .. k0 + 3, every one of them present, in AVX
+ * registers: the same operations as the loop there. */
+SWEEP_AVX_ATTR static void spectrum4_avx(const sweep_series *za, const sweep_series *zb, int k0,
+                                         double *re, double *im)
+{
+    const __m256d h = _mm256_set1_pd(0.5), mh = _mm256_set1_pd(-0.5);
+    __m256d ar = _mm256_mul_pd(h, _mm256_loadu_pd(za->im + k0 - 1));
+    __m256d ai = _mm256_mul_pd(mh, _mm256_loadu_pd(za->re + k0 - 1));
+    __m256d br = _mm256_setzero_pd(), bi = br, lo_r, lo_i, hi_r, hi_i;
+    if (zb != NULL) {
+        br = _mm256_mul_pd(h, _mm256_loadu_pd(zb->im + k0 - 1));
+        bi = _mm256_mul_pd(mh, _mm256_loadu_pd(zb->re + k0 - 1));
+    }
+    lo_r = _mm256_sub_pd(ar, bi);
+    lo_i = _mm256_add_pd(ai, br);
+    hi_r = _mm256_add_pd(ar, bi);
+    hi_i = _mm256_add_pd(_mm256_sub_pd(_mm256_setzero_pd(), ai), br);
+    _mm256_storeu_pd(re + k0, lo_r);
+    _mm256_storeu_pd(im + k0, lo_i);
+    /* bins NS - k0 .. NS - k0 - 3 in descending order: the four reversed */
+    hi_r = _mm256_permute_pd(_mm256_permute2f128_pd(hi_r, hi_r, 1), 0x5);
+    hi_i = _mm256_permute_pd(_mm256_permute2f128_pd(hi_i, hi_i, 1), 0x5);
+    _mm256_storeu_pd(re + NS - k0 - 3, hi_r);
+    _mm256_storeu_pd(im + NS - k0 - 3, hi_i);
+}
+#endif
+
 void sweep_synth2(const sweep_fft *f, const sweep_series *za, const sweep_series *zb,
                   int n_orders, double *re, double *im)
 {
     const int pruned = n_orders < NS / 4, top = pruned ? NS / 4 : NS / 2;
-    int k;
+    int k, k1 = 1;
     /* the spectrum of a real signal sum_k Im(z_k e^{i k n 2pi/N}) is
      * z_k / (2i) at +k and its conjugate at -k; b rides on the imaginary
      * part: S[k] = A + i B, S[N-k] = conj(A) + i conj(B); every bin the
@@ -193,7 +222,14 @@ void sweep_synth2(const sweep_fft *f, const sweep_series *za, const sweep_series
      * else all) */
     re[0] = 0.0;
     im[0] = 0.0;
-    for (k = 1; k <= top; ++k) {
+#if SWEEP_AVX
+    if (f->avx) {
+        for (; k1 + 3 <= n_orders && k1 + 3 <= top; k1 += 4) {
+            spectrum4_avx(za, zb, k1, re, im);
+        }
+    }
+#endif
+    for (k = k1; k <= top; ++k) {
         /* A = za / (2i) = (Im za - i Re za) / 2 */
         double ar = 0.0, ai = 0.0, br = 0.0, bi = 0.0;
         if (k <= n_orders) {
