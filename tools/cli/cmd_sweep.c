@@ -73,7 +73,7 @@ typedef struct {
     const cmd_opts *o;
     const sweep_opts *so;
     sweep *s;            /* this worker's own */
-    sweep_result *res1;  /* the results of one speed (without x->res) */
+    sweep_result *res1;  /* the results of one speed */
     char *text;          /* the rows of one chunk (with x->chunk_text) */
     pthread_mutex_t *lock;
     int *next_chunk, *failed;
@@ -110,17 +110,17 @@ static void *work(void *arg)
         if (c < 0 || c * SWEEP_CHUNK >= w->x->n_pt) {
             break;
         }
-        /* each speed's results: kept for every speed with --criticals, else
-         * in the worker's one, its row formed at once */
+        /* each speed's results in the worker's one, its summary and row
+         * formed at once */
         q = w->text;
         sweep_restart(w->s);
         for (p = c * SWEEP_CHUNK; p < w->x->n_pt && p < (c + 1) * SWEEP_CHUNK; ++p) {
-            sweep_result *rp = w->x->res != NULL ? &w->x->res[p] : w->res1;
+            sweep_result *rp = w->res1;
             if (sweep_point(w->s, w->o->from + (double)p * w->o->step, rp, &w->err) != 0) {
                 w->rc = -1;
                 break;
             }
-            sweep_out_summary(w->x, rp, &w->x->sum[p]);
+            sweep_out_summary(w->x, rp, p);
             if (q != NULL) {
                 q = sweep_out_csv_row(w->x, rp, q);
             }
@@ -201,9 +201,9 @@ static int solve_all(run *x, const cd_engine *e, const cmd_opts *o, const sweep_
         w[i].next_chunk = &next;
         w[i].failed = &failed;
         w[i].s = i == 0 ? s : sweep_new(e, so, &w[i].err);
-        w[i].res1 = x->res == NULL ? calloc(1, sizeof *w[i].res1) : NULL;
+        w[i].res1 = calloc(1, sizeof *w[i].res1);
         w[i].text = x->chunk_text != NULL ? malloc(SWEEP_CHUNK * sweep_out_row_max(x)) : NULL;
-        if (w[i].s == NULL || (x->res == NULL && w[i].res1 == NULL) ||
+        if (w[i].s == NULL || w[i].res1 == NULL ||
             (x->chunk_text != NULL && w[i].text == NULL)) {
             free(w[i].res1);
             free(w[i].text);
@@ -270,7 +270,7 @@ static int sweep_run(const cd_engine *e, const cmd_opts *o, const sweep_opts *so
     x.sum = calloc((size_t)x.n_pt, sizeof *x.sum);
     n_chunk = (x.n_pt + SWEEP_CHUNK - 1) / SWEEP_CHUNK;
     if (o->criticals) {
-        x.res = calloc((size_t)x.n_pt, sizeof *x.res);
+        x.crit = calloc((size_t)x.n_pt * 4u * (size_t)x.n_orders, sizeof *x.crit);
     } else {
         x.chunk_text = calloc((size_t)n_chunk, sizeof *x.chunk_text);
         x.chunk_len = calloc((size_t)n_chunk, sizeof *x.chunk_len);
@@ -282,7 +282,7 @@ static int sweep_run(const cd_engine *e, const cmd_opts *o, const sweep_opts *so
         cd_err_print(&err, stderr);
         goto done;
     }
-    if (x.sum == NULL || mem == NULL || (o->criticals && x.res == NULL) ||
+    if (x.sum == NULL || mem == NULL || (o->criticals && x.crit == NULL) ||
         (!o->criticals && (x.chunk_text == NULL || x.chunk_len == NULL))) {
         fprintf(stderr, "crankdamp: out of memory\n");
         goto done;
@@ -325,7 +325,7 @@ done:
     }
     free(x.chunk_text);
     free(x.chunk_len);
-    free(x.res);
+    free(x.crit);
     free(x.sum);
     sweep_free(s);
     return rc;

@@ -67,9 +67,16 @@ size_t sweep_out_row_max(const run *x)
     return 32 * (size_t)(20 + 8 * e->n_mass + 10 * e->n_conn + x->n_orders) + 3 * 330 + 16;
 }
 
-void sweep_out_summary(const run *x, const sweep_result *r, sweep_summary *sm)
+void sweep_out_summary(const run *x, const sweep_result *r, int p)
 {
-    int i;
+    sweep_summary *sm = &x->sum[p];
+    int i, k;
+    for (i = 0; x->crit != NULL && i < 2; ++i) {
+        for (k = 0; k < x->n_orders; ++k) {
+            OAMP(x, p, i, k) = i <= x->two ? r->order_amp_rad[i][k] : NAN;
+            OSTR(x, p, i, k) = i <= x->two ? r->order_stress_pa[i][k] : NAN;
+        }
+    }
     sm->speed_rpm = r->speed_rpm;
     sm->oil_temp_degc = r->oil_temp_degc;
     sm->temp_clamped = r->temp_clamped;
@@ -254,11 +261,11 @@ int sweep_out_criticals(const run *x, FILE *f, cd_err *err)
     for (k = 0; k < x->n_orders; ++k) {
         double q = 0.5 * (double)(k + 1);
         for (p = 1; p + 1 < x->n_pt; ++p) {
-            const double *a0 = &x->res[p - 1].order_amp_rad[cs][k];
-            double a = x->res[p].order_amp_rad[cs][k];
-            double f_hz = q * x->res[p].speed_rpm / 60.0, best = HUGE_VAL;
+            const double *a0 = &OAMP(x, p - 1, cs, k);
+            double a = OAMP(x, p, cs, k);
+            double f_hz = q * x->sum[p].speed_rpm / 60.0, best = HUGE_VAL;
             int mode = 0, r, pw, qq;
-            if (!(a > *a0 && a >= x->res[p + 1].order_amp_rad[cs][k])) {
+            if (!(a > *a0 && a >= OAMP(x, p + 1, cs, k))) {
                 continue;
             }
             for (r = 0; r < m->n; ++r) {
@@ -268,18 +275,18 @@ int sweep_out_criticals(const run *x, FILE *f, cd_err *err)
                     mode = r;
                 }
             }
-            fprintf(f, "%g,%.6g,%d,%.5g,%.6g,%.6g", q, x->res[p].speed_rpm, mode,
-                    sqrt(w2[mode]) / (2.0 * CD_PI), a, x->res[p].order_stress_pa[cs][k]);
+            fprintf(f, "%g,%.6g,%d,%.5g,%.6g,%.6g", q, x->sum[p].speed_rpm, mode,
+                    sqrt(w2[mode]) / (2.0 * CD_PI), a, OSTR(x, p, cs, k));
             if (x->two) {
                 pw = p;
                 for (qq = 0; qq < x->n_pt; ++qq) {
-                    if (fabs(x->res[qq].speed_rpm - x->res[p].speed_rpm) <= 0.15 * x->res[p].speed_rpm &&
-                        x->res[qq].order_amp_rad[0][k] > x->res[pw].order_amp_rad[0][k]) {
+                    if (fabs(x->sum[qq].speed_rpm - x->sum[p].speed_rpm) <= 0.15 * x->sum[p].speed_rpm &&
+                        OAMP(x, qq, 0, k) > OAMP(x, pw, 0, k)) {
                         pw = qq;
                     }
                 }
-                fprintf(f, ",%.6g,%.6g,%.6g", x->res[pw].speed_rpm, x->res[pw].order_amp_rad[0][k],
-                        x->res[pw].order_stress_pa[0][k]);
+                fprintf(f, ",%.6g,%.6g,%.6g", x->sum[pw].speed_rpm, OAMP(x, pw, 0, k),
+                        OSTR(x, pw, 0, k));
             }
             fputc('\n', f);
         }

@@ -29,23 +29,31 @@ typedef struct {
     const cmd_opts *o;
     int n_pt, two, n_orders;
     int nose, fly;       /* the crank twist's masses (sweep_crank_ends) */
-    /* every speed's results with --criticals (else NULL: the workers keep
-     * one chunk's, cmd_sweep.c), and every speed's summary */
-    sweep_result *res;
+    /* every speed's summary, and with --criticals (else NULL) the nose's
+     * amplitude and the largest section stress of every order in each case
+     * (OAMP, OSTR) */
     sweep_summary *sum;
+    double *crit;
     /* the CSV's rows of chunk c of the speeds (cmd_sweep.c: SWEEP_CHUNK),
      * formed by the worker that solved it; NULL: not formed (--criticals) */
     char **chunk_text;
     size_t *chunk_len;
 } run;
 
+/* the nose's amplitude and the largest section stress of order k in case cs
+ * at speed p, of x->crit */
+#define CRIT_AT(x, p, cs, what, k) \
+    (x)->crit[(((size_t)(p) * 2u + (size_t)(cs)) * 2u + (what)) * (size_t)(x)->n_orders + (size_t)(k)]
+#define OAMP(x, p, cs, k) CRIT_AT(x, p, cs, 0u, k)
+#define OSTR(x, p, cs, k) CRIT_AT(x, p, cs, 1u, k)
+
 /* The CSV's header line; the row of one speed written at p (room for
  * sweep_out_row_max bytes), its end returned. */
 void sweep_out_csv_header(const run *x, FILE *f);
 size_t sweep_out_row_max(const run *x);
 char *sweep_out_csv_row(const run *x, const sweep_result *r, char *p);
-/* The summary of r. */
-void sweep_out_summary(const run *x, const sweep_result *r, sweep_summary *sm);
+/* The summary of r at speed p (and with x->crit its orders). */
+void sweep_out_summary(const run *x, const sweep_result *r, int p);
 
 /* printf("%.*g", prec, v) into out (32 bytes), the same text, faster
  * (cmd_sweep_fmt.c); returns its length. */
