@@ -28,8 +28,9 @@ typedef double sweep_lane;
  * register, compiled for AVX alone (SWEEP_AVX_ATTR: no FMA, so every
  * operation rounds as in two lanes, the sums grouped alike: the same
  * results bit for bit) and taken when the processor and the system have
- * it (sweep_fft.avx, set by sweep_fft_init). */
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+ * it (sweep_fft.avx, set by sweep_fft_init); -DSWEEP_NO_AVX builds the
+ * generic path alone. */
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__)) && !defined(SWEEP_NO_AVX)
 #define SWEEP_AVX 1
 typedef double sweep_lane4 __attribute__((vector_size(4 * sizeof(double))));
 #define SWEEP_AVX_ATTR __attribute__((target("avx")))
