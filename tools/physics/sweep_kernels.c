@@ -142,7 +142,7 @@ static void series_sums(const sweep_fft *f, const sweep_series *z, int n_orders,
 #if SWEEP_AVX
 /* series_sums with the four places in one AVX register */
 SWEEP_AVX_ATTR static void series_sums_avx(const sweep_fft *f, const sweep_series *z, int n_orders,
-                                           double p[4][2], double sum[5][4])
+                                           double p[4][2], double out[5])
 {
     sweep_lane4 c, s, cs, ss, v0, v1, v2, v3, v4;
     double cg[4], sg[4];
@@ -175,24 +175,36 @@ SWEEP_AVX_ATTR static void series_sums_avx(const sweep_fft *f, const sweep_serie
         s = s * cs + c * ss;
         c = t;
     }
-    LANE_STORE(sum[0], v0);
-    LANE_STORE(sum[1], v1);
-    LANE_STORE(sum[2], v2);
-    LANE_STORE(sum[3], v3);
-    LANE_STORE(sum[4], v4);
+    /* (0 + 1) + (2 + 3) of each in the registers: hadd forms the pairs,
+     * the halves' sum the rest (the same additions as the generic path's) */
+    {
+        __m256d h01 = _mm256_hadd_pd(v0, v1), h23 = _mm256_hadd_pd(v2, v3);
+        __m256d h44 = _mm256_hadd_pd(v4, v4);
+        __m128d ra = _mm_add_pd(_mm256_castpd256_pd128(h01), _mm256_extractf128_pd(h01, 1));
+        __m128d rb = _mm_add_pd(_mm256_castpd256_pd128(h23), _mm256_extractf128_pd(h23, 1));
+        __m128d rc = _mm_add_pd(_mm256_castpd256_pd128(h44), _mm256_extractf128_pd(h44, 1));
+        _mm_storeu_pd(out, ra);
+        _mm_storeu_pd(out + 2, rb);
+        out[4] = _mm_cvtsd_f64(rc);
+    }
 }
 #endif
 
 void sweep_k_series_sums(const sweep_fft *f, const sweep_series *z, int n_orders, double p[4][2],
-                         double sum[5][4])
+                         double out[5])
 {
+    double sum[5][4];
+    int m;
 #if SWEEP_AVX
     if (f->avx) {
-        series_sums_avx(f, z, n_orders, p, sum);
+        series_sums_avx(f, z, n_orders, p, out);
         return;
     }
 #endif
     series_sums(f, z, n_orders, p, sum);
+    for (m = 0; m < 5; ++m) {
+        out[m] = (sum[m][0] + sum[m][1]) + (sum[m][2] + sum[m][3]);
+    }
 }
 
 #if SWEEP_AVX

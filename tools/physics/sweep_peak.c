@@ -54,17 +54,14 @@ static void series_at(const sweep_fft *f, const sweep_series *z, int n_orders, d
 {
     /* the complex products in real arithmetic: finite operands, no
      * C99 Annex G recovery of infinities (and no call to __muldc3) */
-    double p[4][2], sum[5][4], v[5];
-    int j, m;
+    double p[4][2], v[5];
+    int j;
     half_angle(f, th, &p[0][0], &p[0][1]);
     for (j = 1; j < 4; ++j) { /* e^{i (j + 1) th / 2} */
         p[j][0] = p[j - 1][0] * p[0][0] - p[j - 1][1] * p[0][1];
         p[j][1] = p[j - 1][1] * p[0][0] + p[j - 1][0] * p[0][1];
     }
-    sweep_k_series_sums(f, z, n_orders, p, sum);
-    for (m = 0; m < 5; ++m) {
-        v[m] = (sum[m][0] + sum[m][1]) + (sum[m][2] + sum[m][3]);
-    }
+    sweep_k_series_sums(f, z, n_orders, p, v);
     d[0] = v[0];
     d[1] = v[1];
     d[2] = -v[2];

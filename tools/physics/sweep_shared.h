@@ -133,9 +133,10 @@ typedef struct {
 } sweep_norms;
 sweep_norms sweep_k_norms(const sweep_fft *f, const sweep_series *z, int n_orders);
 /* the five sums of sweep_peak.c's series_at, at the powers
- * p[j] = e^{i (j + 1) th / 2}: sum[m][j] over the orders k = j mod 4 */
+ * p[j] = e^{i (j + 1) th / 2}: each summed apart over the orders of each
+ * place k mod 4, then (0 + 1) + (2 + 3) */
 void sweep_k_series_sums(const sweep_fft *f, const sweep_series *z, int n_orders, double p[4][2],
-                         double sum[5][4]);
+                         double out[5]);
 /* the largest and smallest sample of each block of SWEEP_BLOCK, and the
  * first places of the largest and of the smallest sample */
 void sweep_k_extremes(const sweep_fft *f, const double *x, double *bmax, double *bmin, int *imax,
