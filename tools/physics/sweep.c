@@ -125,6 +125,7 @@ sweep *sweep_new(const cd_engine *e, const sweep_opts *o, cd_err *err)
     sweep_crank_ends(e, &s->nose, &s->fly);
     sweep_fft_init(&s->fft);
     s->speed_rpm = -1.0;
+    s->p_speed_rpm = -1.0;
     return s;
 }
 
@@ -219,57 +220,6 @@ static sweep_link link_at(const sweep *s, double temp_degc)
     return l;
 }
 
-static double load_at(const sweep *s, double rpm)
-{
-    return s->o.load >= 0.0 ? s->o.load : engine_schedule_load(s->e, rpm);
-}
-
-/* x = A^-1 U and y = A^-1 e_h for every order at rpm. */
-static int solve_speed(sweep *s, double rpm, cd_err *err)
-{
-    const cd_engine *e = s->e;
-    const cd_model *m = &s->shaft;
-    const int n = m->n;
-    double omega = rpm * 2.0 * CD_PI / 60.0, load = load_at(s, rpm);
-    solve_scratch *a = &s->scratch;
-    int c, k, i, tq = s->o.torque_mass >= 0 ? s->iperm[m->dof_of_mass[s->o.torque_mass]] : -1;
-    cd_response *r = s->r;
-
-    r->speed_rpm = rpm;
-    r->n_orders = s->o.n_orders;
-    for (c = 0; c < e->n_cyl; ++c) {
-        r->cyl_load[c] = load;
-        r->cyl_misfire[c] = (unsigned char)(c + 1 == s->o.misfire);
-    }
-    if (response_torques(e, m, r, err) != 0) {
-        return -1;
-    }
-    for (k = 0; k < r->n_orders; ++k) {
-        double w = 0.5 * (double)(k + 1) * omega;
-        double complex *x = s->x[k], *y = s->y[k];
-        for (i = 0; i < n; ++i) {
-            double complex u = r->torque_in[k][s->perm[i]];
-            a->b1r[i] = creal(u);
-            a->b1i[i] = cimag(u);
-            a->b2r[i] = s->perm[i] == s->h ? 1.0 : 0.0;
-            a->b2i[i] = 0.0;
-        }
-        if (tq >= 0) {
-            a->b1r[tq] += s->o.torque_amp_nm;
-        }
-        if (sweep_solve2(s, w, a) != 0) {
-            return cd_err_set(err, e->path, 0, "", "sweep: dynamic stiffness singular at %g rpm, order %g",
-                              rpm, 0.5 * (double)(k + 1));
-        }
-        for (i = 0; i < n; ++i) {
-            x[s->perm[i]] = a->b1r[i] + I * a->b1i[i];
-            y[s->perm[i]] = a->b2r[i] + I * a->b2i[i];
-        }
-    }
-    s->speed_rpm = rpm;
-    return 0;
-}
-
 /* The damper link's complex stiffness at w for the link lk: the one place
  * where the link enters the dynamic stiffness (a viscous film: i w c; a
  * Maxwell film: i w c / (1 + i w tau), maxwell.h).  Everything below takes a
@@ -311,29 +261,157 @@ static double film_power_w(const sweep *s, sweep_link lk)
     return p;
 }
 
-/* theta at every engine mass (NAN phasor for absent ones) per order. */
+/* The film's power as a rational function of c for a Newtonian link
+ * l = i w c: with d_r = -w^2 J_r + i w c_abs the ring's own stiffness, the
+ * film's twist theta_h - theta_r = x_h d_r / D with
+ * D = d_r + l (1 + d_r y_h) (sweep.h's rank-one update written out), so
+ * per order w c w |x_h d_r|^2 / (2 |D|^2) with
+ * |D|^2 = |d_r|^2 + c 2 Re(d_r conj(b)) + c^2 |b|^2, b = i w (1 + d_r y_h):
+ * the coefficients once per speed, then an evaluation costs one division
+ * per order. */
+static void power_form(sweep *s)
+{
+    double omega = s->speed_rpm * 2.0 * CD_PI / 60.0;
+    int k;
+    for (k = 0; k < s->o.n_orders; ++k) {
+        double w = 0.5 * (double)(k + 1) * omega;
+        double drr = -w * w * s->j_ring_kgm2, dri = w * s->c_ring_abs_nms_per_rad;
+        double xr = creal(s->x[k][s->h]), xi = cimag(s->x[k][s->h]);
+        double yr = creal(s->y[k][s->h]), yi = cimag(s->y[k][s->h]);
+        /* b = i w (1 + d_r y_h) */
+        double er = 1.0 + (drr * yr - dri * yi), ei = drr * yi + dri * yr;
+        double br = -w * ei, bi = w * er, ad = drr * drr + dri * dri;
+        s->pn[k] = 0.5 * w * w * (xr * xr + xi * xi) * ad;
+        s->pa[k] = ad;
+        s->pb[k] = 2.0 * (drr * br + dri * bi);
+        s->pc[k] = br * br + bi * bi;
+    }
+    s->p_speed_rpm = s->speed_rpm;
+}
+
+double sweep_film_power(sweep *s, double c_nms_per_rad, int direct)
+{
+    double p = 0.0;
+    int k;
+    if (direct) {
+        sweep_link lk;
+        lk.c = c_nms_per_rad;
+        lk.tau = 0.0;
+        return film_power_w(s, lk);
+    }
+    if (s->p_speed_rpm != s->speed_rpm) {
+        power_form(s);
+    }
+    for (k = 0; k < s->o.n_orders; ++k) {
+        p += s->pn[k] / (s->pa[k] + c_nms_per_rad * (s->pb[k] + c_nms_per_rad * s->pc[k]));
+    }
+    return c_nms_per_rad * p;
+}
+
+/* The film's power at a steady oil temperature: a Newtonian film's by the
+ * rational form, a Maxwell film's order by order. */
+static double power_at(sweep *s, double temp_degc)
+{
+    return s->e->oil.shear_modulus_pa > 0.0 ? film_power_w(s, link_at(s, temp_degc))
+                                            : sweep_film_power(s, link_c(s, temp_degc), 0);
+}
+
+/* theta at every engine mass (NAN phasor for absent ones) per order; the
+ * ring's update x - (z theta_h) y in real arithmetic (finite operands: no
+ * C99 Annex G recovery, no __muldc3). */
 static void thetas(const sweep *s, int with_ring, sweep_link lk, double complex th[][CD_MAX_MASS])
 {
     const cd_engine *e = s->e;
     double omega = s->speed_rpm * 2.0 * CD_PI / 60.0;
     int k, i;
     for (k = 0; k < s->o.n_orders; ++k) {
-        double w = 0.5 * (double)(k + 1) * omega;
+        const double complex *x = s->x[k], *y = s->y[k];
+        double complex *t = th[k];
+        double w = 0.5 * (double)(k + 1) * omega, ur = 0.0, ui = 0.0;
         double complex g = 0.0, z = 0.0, thh = 0.0;
         if (with_ring) {
+            double complex u;
             ring_terms(s, w, link_stiffness(s, w, lk), &g, &z);
-            thh = s->x[k][s->h] * recip(1.0 + z * s->y[k][s->h]);
+            thh = x[s->h] * recip(1.0 + z * y[s->h]);
+            u = z * thh;
+            ur = creal(u);
+            ui = cimag(u);
         }
         for (i = 0; i < e->n_mass; ++i) {
             int d = s->shaft.dof_of_mass[i];
             if (i == s->ring) {
-                th[k][i] = with_ring ? g * thh : NAN;
+                t[i] = with_ring ? g * thh : NAN;
             } else if (d < 0) {
-                th[k][i] = NAN;
+                t[i] = NAN;
             } else {
-                th[k][i] = with_ring ? s->x[k][d] - z * thh * s->y[k][d] : s->x[k][d];
+                double xr = creal(x[d]), xi = cimag(x[d]), yr = creal(y[d]), yi = cimag(y[d]);
+                t[i] = sweep_cplx(xr - (ur * yr - ui * yi), xi - (ur * yi + ui * yr));
             }
         }
+    }
+}
+
+/* The series of every mass with a phasor (thetas' values, the same bits)
+ * straight into s->sig[0..*nl) in the order of the masses: slot[mass] its
+ * place (-1: none), list[] the masses. */
+static void case_series(sweep *s, int with_ring, sweep_link lk, int *slot, int *list, int *nl_out)
+{
+    const cd_engine *e = s->e;
+    const int K = s->o.n_orders;
+    double omega = s->speed_rpm * 2.0 * CD_PI / 60.0;
+    double ur[CD_RESP_MAX_ORDERS], ui[CD_RESP_MAX_ORDERS];
+    double complex ring[CD_RESP_MAX_ORDERS];
+    int k, i, nl = 0;
+    for (k = 0; with_ring && k < K; ++k) {
+        double w = 0.5 * (double)(k + 1) * omega;
+        double complex g, z, thh, u;
+        ring_terms(s, w, link_stiffness(s, w, lk), &g, &z);
+        thh = s->x[k][s->h] * recip(1.0 + z * s->y[k][s->h]);
+        u = z * thh;
+        ur[k] = creal(u);
+        ui[k] = cimag(u);
+        ring[k] = g * thh;
+    }
+    for (i = 0; i < e->n_mass; ++i) {
+        const int d = s->shaft.dof_of_mass[i];
+        sweep_series *z = &s->sig[nl];
+        slot[i] = -1;
+        if (i == s->ring ? !with_ring : d < 0) {
+            continue;
+        }
+        if (i == s->ring) {
+            for (k = 0; k < K; ++k) {
+                z->re[k] = creal(ring[k]);
+                z->im[k] = cimag(ring[k]);
+            }
+        } else if (with_ring) {
+            for (k = 0; k < K; ++k) {
+                double xr = creal(s->x[k][d]), xi = cimag(s->x[k][d]);
+                double yr = creal(s->y[k][d]), yi = cimag(s->y[k][d]);
+                z->re[k] = xr - (ur[k] * yr - ui[k] * yi);
+                z->im[k] = xi - (ur[k] * yi + ui[k] * yr);
+            }
+        } else {
+            for (k = 0; k < K; ++k) {
+                z->re[k] = creal(s->x[k][d]);
+                z->im[k] = cimag(s->x[k][d]);
+            }
+        }
+        sweep_series_pad(z, K);
+        slot[i] = nl;
+        list[nl++] = i;
+    }
+    *nl_out = nl;
+}
+
+/* |theta| of mass i per order into amp, from its series (cabs, as of the
+ * phasor) */
+static void order_amps(const sweep *s, const int *slot, int i, double *amp)
+{
+    const sweep_series *z = &s->sig[slot[i]];
+    int k;
+    for (k = 0; k < s->o.n_orders; ++k) {
+        amp[k] = cabs(sweep_cplx(z->re[k], z->im[k]));
     }
 }
 
@@ -346,7 +424,7 @@ int sweep_theta_at(sweep *s, double speed_rpm, double link_c_nms_per_rad,
     if (th == NULL) {
         return cd_err_set(err, "", 0, "", "out of memory");
     }
-    if (solve_speed(s, speed_rpm, err) != 0) {
+    if (sweep_solve_speed(s, speed_rpm, err) != 0) {
         free(th);
         return -1;
     }
@@ -387,7 +465,7 @@ static void thermal(sweep *s, sweep_result *res)
     int it = 0;
 
     res->temp_clamped = 0;
-#define F(t, pw) ((pw) = film_power_w(s, link_at(s, t)), ++it, g * (t) - g * t0 - (pw))
+#define F(t, pw) ((pw) = power_at(s, t), ++it, g * (t) - g * t0 - (pw))
     x0 = s->have_warm && s->warm_temp_degc > lo && s->warm_temp_degc < hi ? s->warm_temp_degc : t0;
     f0 = F(x0, p);
     if (f0 <= 0.0) {
@@ -441,15 +519,14 @@ static void thermal(sweep *s, sweep_result *res)
 
 int sweep_point(sweep *s, double speed_rpm, sweep_result *res, cd_err *err)
 {
-    double complex (*th)[CD_MAX_MASS] = s->th; /* the sweep's own: no allocation per speed */
     const sweep_link none = {0.0, 0.0};
     sweep_link lk;
-    int k;
-    if (solve_speed(s, speed_rpm, err) != 0) {
+    int slot[CD_MAX_MASS], list[CD_MAX_MASS], nl;
+    if (sweep_solve_speed(s, speed_rpm, err) != 0) {
         return -1;
     }
     res->speed_rpm = speed_rpm;
-    res->load = s->e->n_cyl > 0 ? load_at(s, speed_rpm) : 0.0;
+    res->load = s->e->n_cyl > 0 ? sweep_load_at(s, speed_rpm) : 0.0;
     res->power_w = 0.0;
     res->oil_temp_degc = NAN;
     res->link_c_nms_per_rad = 0.0;
@@ -460,19 +537,15 @@ int sweep_point(sweep *s, double speed_rpm, sweep_result *res, cd_err *err)
         thermal(s, res);
         lk.c = res->link_c_nms_per_rad;
         lk.tau = res->link_tau_s;
-        thetas(s, 1, lk, th);
-        sweep_peaks(s, th, 0, res);
-        for (k = 0; k < s->o.n_orders; ++k) {
-            res->housing_order_amp_rad[k] = cabs(th[k][s->e->damper.housing]);
-        }
-        thetas(s, 0, none, th);
-        sweep_peaks(s, th, 1, res);
+        case_series(s, 1, lk, slot, list, &nl);
+        order_amps(s, slot, s->e->damper.housing, res->housing_order_amp_rad);
+        sweep_peaks(s, slot, list, nl, 0, res);
+        case_series(s, 0, none, slot, list, &nl);
+        sweep_peaks(s, slot, list, nl, 1, res);
     } else {
-        thetas(s, 0, none, th);
-        sweep_peaks(s, th, 0, res);
-        for (k = 0; k < s->o.n_orders; ++k) {
-            res->housing_order_amp_rad[k] = cabs(th[k][s->nose]);
-        }
+        case_series(s, 0, none, slot, list, &nl);
+        order_amps(s, slot, s->nose, res->housing_order_amp_rad);
+        sweep_peaks(s, slot, list, nl, 0, res);
     }
     return 0;
 }

@@ -8,40 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* |z| without hypot's care for overflow (amplitudes are far from it) */
-static double mag(double complex z)
-{
-    return sqrt(creal(z) * creal(z) + cimag(z) * cimag(z));
-}
-
-/* The sums of |z|, q^2 |z|, q^3 |z| and q^5 |z| (|z| as |Re| + |Im|, a
- * bound) over the orders of a series: bounds of |v| and its derivatives. */
-typedef struct {
-    double a0, a2, a3, a5;
-} series_norms;
-
-static series_norms norms(const sweep_fft *f, const sweep_series *z, int n_orders)
-{
-    series_norms nm;
-    double a0[2] = {0.0, 0.0}, a2[2] = {0.0, 0.0}, a3[2] = {0.0, 0.0}, a5[2] = {0.0, 0.0};
-    int k0, l;
-    for (k0 = 0; k0 < n_orders; k0 += 2) { /* two orders to a pair of lanes */
-        for (l = 0; l < 2; ++l) {
-            const int k = k0 + l;
-            double a = fabs(z->re[k]) + fabs(z->im[k]), t = f->q2[k] * a;
-            a0[l] += a;
-            a2[l] += t;
-            a3[l] += f->q1[k] * t;
-            a5[l] += f->q3[k] * t;
-        }
-    }
-    nm.a0 = a0[0] + a0[1];
-    nm.a2 = a2[0] + a2[1];
-    nm.a3 = a3[0] + a3[1];
-    nm.a5 = a5[0] + a5[1];
-    return nm;
-}
-
 /* cos and sin of th / 2: the nearest sample's from the table (f->hc,
  * f->hs), turned by the rest, |x| <= pi / NS, whose cos and sin are their
  * Taylor polynomials to x^8 and x^9 (the remainder below x^10 / 10!, under
@@ -76,74 +42,26 @@ static void half_angle(const sweep_fft *f, double th, double *c, double *s)
 
 /* v and its first four derivatives at th, the powers e^{i k th / 2} by
  * recurrence from one sine and cosine (half_angle; none per order): four
- * recurrences side by side, orders k..k+3 (in two pairs of lanes,
+ * recurrences side by side, orders k..k+3 (in groups of lanes,
  * sweep_lanes.h), each by the step e^{2 i th}, so that no recurrence waits
  * on another's latency.  With t = z e^{i q th}: d0 = sum Im t,
  * d1 = sum q Re t, d2 = -sum q^2 Im t, d3 = -sum q^3 Re t,
- * d4 = sum q^4 Im t. */
-/* lane group g of series_at: orders k + g SWEEP_LANES .. */
-#define SERIES_GROUP(g)                                               \
-    do {                                                              \
-        const int kg = k + (g) * SWEEP_LANES;                         \
-        sweep_lane zr, zi, q1, q2, tr, ti, u, w, t;                   \
-        LANE_LOAD(zr, z->re + kg);                                    \
-        LANE_LOAD(zi, z->im + kg);                                    \
-        LANE_LOAD(q1, f->q1 + kg);                                    \
-        LANE_LOAD(q2, f->q2 + kg);                                    \
-        tr = zr * c[g] - zi * s[g];                                   \
-        ti = zr * s[g] + zi * c[g];                                   \
-        u = q1 * tr;                                                  \
-        w = q2 * ti;                                                  \
-        v0 = v0 + ti;                                                 \
-        v1 = v1 + u;                                                  \
-        v2 = v2 + w;                                                  \
-        v3 = v3 + q2 * u;                                             \
-        v4 = v4 + q2 * w;                                             \
-        t = c[g] * cs - s[g] * ss;                                    \
-        s[g] = s[g] * cs + c[g] * ss;                                 \
-        c[g] = t;                                                     \
-    } while (0)
-
+ * d4 = sum q^4 Im t.  Each of the four places k mod 4 has its own sums,
+ * added at the end as (0 + 1) + (2 + 3): the same in one, two or four
+ * lanes (the AVX path, series_sums_avx, gives the same bits). */
 static void series_at(const sweep_fft *f, const sweep_series *z, int n_orders, double th,
                       double d[5])
 {
     /* the complex products in real arithmetic: finite operands, no
      * C99 Annex G recovery of infinities (and no call to __muldc3) */
     double p[4][2], v[5];
-    sweep_lane c[4 / SWEEP_LANES], s[4 / SWEEP_LANES], cs, ss, v0, v1, v2, v3, v4;
-    int k, g, j;
+    int j;
     half_angle(f, th, &p[0][0], &p[0][1]);
     for (j = 1; j < 4; ++j) { /* e^{i (j + 1) th / 2} */
         p[j][0] = p[j - 1][0] * p[0][0] - p[j - 1][1] * p[0][1];
         p[j][1] = p[j - 1][1] * p[0][0] + p[j - 1][0] * p[0][1];
     }
-    for (g = 0; g < 4 / SWEEP_LANES; ++g) {
-        double cg[SWEEP_LANES], sg[SWEEP_LANES];
-        for (j = 0; j < SWEEP_LANES; ++j) {
-            cg[j] = p[g * SWEEP_LANES + j][0];
-            sg[j] = p[g * SWEEP_LANES + j][1];
-        }
-        LANE_LOAD(c[g], cg);
-        LANE_LOAD(s[g], sg);
-    }
-    cs = c[0] - c[0] + p[3][0]; /* the step e^{2 i th} in every lane */
-    ss = s[0] - s[0] + p[3][1];
-    v0 = v1 = v2 = v3 = v4 = cs - cs;
-    for (k = 0; k < n_orders; k += 4) {
-        SERIES_GROUP(0);
-#if SWEEP_LANES == 2
-        SERIES_GROUP(1);
-#else
-        SERIES_GROUP(1);
-        SERIES_GROUP(2);
-        SERIES_GROUP(3);
-#endif
-    }
-    v[0] = LANE_SUM(v0);
-    v[1] = LANE_SUM(v1);
-    v[2] = LANE_SUM(v2);
-    v[3] = LANE_SUM(v3);
-    v[4] = LANE_SUM(v4);
+    sweep_k_series_sums(f, z, n_orders, p, v);
     d[0] = v[0];
     d[1] = v[1];
     d[2] = -v[2];
@@ -194,7 +112,7 @@ static int taylor_max(const double d[5], double *s_out, double *p_out)
  * below v* for |d| < 3 |v''(th*)| / a3 (taken with a tenth to spare);
  * *r_ex = 0 when the search stopped otherwise. */
 static double refine(const sweep_fft *f, const sweep_series *z, int n_orders, const double *x,
-                     int n, int i, double sign, const series_norms *nm, double *th_ex,
+                     int n, int i, double sign, const sweep_norms *nm, double *th_ex,
                      double *r_ex)
 {
     const double h = 4.0 * CD_PI / (double)n, tol = 120e-12 * nm->a0;
@@ -237,42 +155,13 @@ static double refine(const sweep_fft *f, const sweep_series *z, int n_orders, co
     return best;
 }
 
-#define BLOCK 16 /* samples per block of the scan */
+#define BLOCK SWEEP_BLOCK
 
 /* the distance of two angles on the 4 pi cycle */
 static double circ_dist(double a, double b)
 {
     double d = fmod(fabs(a - b), 4.0 * CD_PI);
     return fmin(d, 4.0 * CD_PI - d);
-}
-
-/* The largest and the smallest sample of each block, without branches, in
- * four independent lanes (no lane waits for another; m = m > x ? m : x is
- * one maxsd with x from memory). */
-static void block_extremes(const double *x, double *bmax, double *bmin)
-{
-    int b, i;
-    for (b = 0; b < NS / BLOCK; ++b) {
-        const double *xb = x + b * BLOCK;
-        double mx0 = xb[0], mx1 = xb[1], mx2 = xb[2], mx3 = xb[3];
-        double mn0 = xb[0], mn1 = xb[1], mn2 = xb[2], mn3 = xb[3];
-        for (i = 4; i < BLOCK; i += 4) {
-            mx0 = mx0 > xb[i] ? mx0 : xb[i];
-            mx1 = mx1 > xb[i + 1] ? mx1 : xb[i + 1];
-            mx2 = mx2 > xb[i + 2] ? mx2 : xb[i + 2];
-            mx3 = mx3 > xb[i + 3] ? mx3 : xb[i + 3];
-            mn0 = mn0 < xb[i] ? mn0 : xb[i];
-            mn1 = mn1 < xb[i + 1] ? mn1 : xb[i + 1];
-            mn2 = mn2 < xb[i + 2] ? mn2 : xb[i + 2];
-            mn3 = mn3 < xb[i + 3] ? mn3 : xb[i + 3];
-        }
-        mx0 = mx1 > mx0 ? mx1 : mx0;
-        mx2 = mx3 > mx2 ? mx3 : mx2;
-        mn0 = mn1 < mn0 ? mn1 : mn0;
-        mn2 = mn3 < mn2 ? mn3 : mn2;
-        bmax[b] = mx2 > mx0 ? mx2 : mx0;
-        bmin[b] = mn2 < mn0 ? mn2 : mn0;
-    }
 }
 
 /* The most sign * v can reach within half a sample of place i: the
@@ -302,19 +191,33 @@ static double local_bound(const sweep_fft *f, const double *x, int i, double sig
  * local bound (local_bound) above it, and its half-sample neighbourhood
  * not where the one found is known to be the highest. */
 static double search(const sweep_fft *f, const sweep_series *z, int n_orders, const double *x,
-                     const double *bext, int iext, double sign, const series_norms *nm)
+                     const double *bext, int iext, double sign, const sweep_norms *nm)
 {
     const double h = 4.0 * CD_PI / (double)NS, bound = nm->a2 * h * h / 8.0;
     const double e3 = nm->a3 * h * h * h / 16.0;
     double th_b, r_b, best = refine(f, z, n_orders, x, NS, iext, sign, nm, &th_b, &r_b);
     double thr = fmax(sign * x[iext], best) - bound;
     int b, i;
-    for (b = 0; b < NS / BLOCK; ++b) {
+    /* the blocks above the threshold as it stands here (it only rises) */
+    unsigned mb = sweep_k_above(f, bext, sign, thr);
+    for (; mb != 0u; mb &= mb - 1u) {
+        unsigned m;
+        b = 0;
+        while (!(mb & (1u << b))) {
+            ++b;
+        }
         if (!(sign * bext[b] > thr)) {
             continue;
         }
-        for (i = b * BLOCK; i < (b + 1) * BLOCK; ++i) {
+        /* the samples above the threshold (as it stands here), by a mask */
+        m = sweep_k_above(f, x + b * BLOCK, sign, thr);
+        for (; m != 0u; m &= m - 1u) {
             double th_c, r_c, v;
+            int j = 0;
+            while (!(m & (1u << j))) {
+                ++j;
+            }
+            i = b * BLOCK + j;
             if (i == iext || !(sign * x[i] > thr) ||
                 circ_dist(h * (double)f->pos[i], th_b) + 0.5 * h < r_b ||
                 !(local_bound(f, x, i, sign, e3) > best)) {
@@ -339,20 +242,10 @@ static double search(const sweep_fft *f, const sweep_series *z, int n_orders, co
 static double peak_refined(const sweep_fft *f, const sweep_series *z, int n_orders,
                            const double *x)
 {
-    const series_norms nm = norms(f, z, n_orders);
-    double bmax[NS / BLOCK], bmin[NS / BLOCK], xmax, xmin;
-    int b, imax = 0, imin = 0;
-    block_extremes(x, bmax, bmin);
-    for (b = 1; b < NS / BLOCK; ++b) {
-        imax = bmax[b] > bmax[imax] ? b : imax;
-        imin = bmin[b] < bmin[imin] ? b : imin;
-    }
-    xmax = bmax[imax];
-    xmin = bmin[imin];
-    for (imax *= BLOCK; imax < NS - 1 && x[imax] != xmax; ++imax) {
-    }
-    for (imin *= BLOCK; imin < NS - 1 && x[imin] != xmin; ++imin) {
-    }
+    const sweep_norms nm = sweep_k_norms(f, z, n_orders);
+    double bmax[NS / BLOCK], bmin[NS / BLOCK];
+    int imax, imin;
+    sweep_k_extremes(f, x, bmax, bmin, &imax, &imin);
     return 0.5 * (search(f, z, n_orders, x, bmax, imax, 1.0, &nm) +
                   search(f, z, n_orders, x, bmin, imin, -1.0, &nm));
 }
@@ -373,62 +266,43 @@ void sweep_peak2(const sweep_fft *f, const double complex *za, const double comp
     }
 }
 
-/* out = a - b, sample by sample, SWEEP_LANES at a time */
-static void diff_samples(const double *a, const double *b, double *out)
-{
-    int i;
-    for (i = 0; i < NS; i += SWEEP_LANES) {
-        sweep_lane x, y;
-        LANE_LOAD(x, a + i);
-        LANE_LOAD(y, b + i);
-        x = x - y;
-        LANE_STORE(out + i, x);
-    }
-}
-
-/* The series of mass i of th (per order per mass) into z. */
-static void mass_series(double complex th[][CD_MAX_MASS], int i, int n_orders, sweep_series *z)
-{
-    int k;
-    for (k = 0; k < n_orders; ++k) {
-        z->re[k] = creal(th[k][i]);
-        z->im[k] = cimag(th[k][i]);
-    }
-    sweep_series_pad(z, n_orders);
-}
-
-/* The series of every present mass into s->sig[0..nl) and of the J-weighted
- * mean angle of the shaft into s->sig[nl], all synthesised (two to a
- * transform) into v[mass] and the mean into v[n_mass]; present[] and
- * list[0..*nl) name the masses with a phasor. */
-static void synth_angles(sweep *s, double complex th[][CD_MAX_MASS], double (*v)[NS],
-                         int *present, int *list, int *nl_out, int cs, sweep_result *res)
+/* The series of the J-weighted mean angle of the shaft into s->sig[nl]
+ * (after the masses' s->sig[0..nl), slot[mass] the place of each, list[]
+ * the masses), and all synthesised (two to a transform) into v[mass] and
+ * the mean into v[n_mass]. */
+static void synth_angles(sweep *s, double (*v)[NS], const int *slot, const int *list, int nl,
+                         int cs, sweep_result *res)
 {
     const cd_engine *e = s->e;
     const int K = s->o.n_orders;
     sweep_series *sig = s->sig, *zm;
     double *out[CD_MAX_MASS + 2];
-    int nl = 0, i, k, j;
+    int i, k, j, d;
     for (i = 0; i < e->n_mass; ++i) {
-        present[i] = !isnan(creal(th[0][i]));
         res->angle_amp_rad[cs][i] = NAN;
         res->twist_amp_rad[cs][i] = NAN;
-        if (present[i]) {
-            mass_series(th, i, K, &sig[nl]);
-            out[nl] = v[i];
-            list[nl++] = i;
-        }
     }
+    for (j = 0; j < nl; ++j) {
+        out[j] = v[list[j]];
+    }
+    /* the mean: each order's sum over the DOFs in their order (as the sum
+     * of J th per order, the same bits), mass by mass over the orders */
     zm = &sig[nl];
     for (k = 0; k < K; ++k) {
-        double complex m = 0.0;
-        int d;
-        for (d = 0; d < s->shaft.n; ++d) {
-            m += s->shaft.j_kgm2[d] * th[k][s->shaft.mass_of_dof[d]];
+        zm->re[k] = 0.0;
+        zm->im[k] = 0.0;
+    }
+    for (d = 0; d < s->shaft.n; ++d) {
+        const double jd = s->shaft.j_kgm2[d];
+        const sweep_series *z = &sig[slot[s->shaft.mass_of_dof[d]]];
+        for (k = 0; k < K; ++k) {
+            zm->re[k] += jd * z->re[k];
+            zm->im[k] += jd * z->im[k];
         }
-        m /= s->jt_kgm2;
-        zm->re[k] = creal(m);
-        zm->im[k] = cimag(m);
+    }
+    for (k = 0; k < K; ++k) {
+        zm->re[k] /= s->jt_kgm2;
+        zm->im[k] /= s->jt_kgm2;
     }
     sweep_series_pad(zm, K);
     out[nl] = v[e->n_mass];
@@ -437,7 +311,12 @@ static void synth_angles(sweep *s, double complex th[][CD_MAX_MASS], double (*v)
         sweep_synth2(&s->fft, &sig[j], j + 1 <= nl ? &sig[j + 1] : NULL, K, out[j],
                      j + 1 <= nl ? out[j + 1] : im);
     }
-    *nl_out = nl;
+}
+
+/* the values of a series and its zeros after the last order, in fours */
+static int series_len4(int n_orders)
+{
+    return (n_orders + SWEEP_PAD + 3) / 4 * 4;
 }
 
 /* The angle's and the twist's (the angle less the mean angle) peak of every
@@ -445,69 +324,80 @@ static void synth_angles(sweep *s, double complex th[][CD_MAX_MASS], double (*v)
 static void angle_peaks(sweep *s, double (*v)[NS], const int *list, int nl, int cs,
                         sweep_result *res)
 {
-    const int K = s->o.n_orders;
+    const int K = s->o.n_orders, n4 = series_len4(K);
     const double *mean = v[s->e->n_mass];
     const sweep_series *zm = &s->sig[nl];
     double tmp[NS];
-    int k, j;
+    int j;
     for (j = 0; j < nl; ++j) {
         const double *x = v[list[j]];
         const sweep_series *za = &s->sig[j];
         res->angle_amp_rad[cs][list[j]] = peak_refined(&s->fft, za, K, x);
-        for (k = 0; k < K + SWEEP_PAD; ++k) {
-            s->tw.re[k] = za->re[k] - zm->re[k];
-            s->tw.im[k] = za->im[k] - zm->im[k];
-        }
-        diff_samples(x, mean, tmp);
+        sweep_k_sub(&s->fft, za->re, zm->re, s->tw.re, n4);
+        sweep_k_sub(&s->fft, za->im, zm->im, s->tw.im, n4);
+        sweep_k_diff(&s->fft, x, mean, tmp);
         res->twist_amp_rad[cs][list[j]] = peak_refined(&s->fft, &s->tw, K, tmp);
     }
 }
 
-/* The peak of the twist a - b (samples and phasors). */
-static double twist_peak(sweep *s, double complex th[][CD_MAX_MASS], double (*v)[NS], int a,
-                         int b)
+/* The peak of the twist a - b of the masses a, b (their series at slot[a],
+ * slot[b]): samples and phasors, the twist's series left in s->tw. */
+static double twist_peak(sweep *s, double (*v)[NS], const int *slot, int a, int b)
 {
-    const int K = s->o.n_orders;
+    const int K = s->o.n_orders, n4 = series_len4(K);
+    const sweep_series *za = &s->sig[slot[a]], *zb = &s->sig[slot[b]];
     double tmp[NS];
-    int k;
-    diff_samples(v[a], v[b], tmp);
-    for (k = 0; k < K; ++k) {
-        double complex d = th[k][a] - th[k][b];
-        s->tw.re[k] = creal(d);
-        s->tw.im[k] = cimag(d);
-    }
-    sweep_series_pad(&s->tw, K);
+    sweep_k_diff(&s->fft, v[a], v[b], tmp);
+    sweep_k_sub(&s->fft, za->re, zb->re, s->tw.re, n4);
+    sweep_k_sub(&s->fft, za->im, zb->im, s->tw.im, n4);
     return peak_refined(&s->fft, &s->tw, K, tmp);
 }
 
-/* The torque of every elastic section between present masses, the crank
- * twist (nose - flywheel) and the nose's amplitude per order. */
-static void section_peaks(sweep *s, double complex th[][CD_MAX_MASS], double (*v)[NS],
-                          const int *present, int cs, sweep_result *res)
+/* The torque of every elastic section between present masses and, where
+ * it has a diameter, its nominal stress per order (the largest over the
+ * sections kept per order, from the twist's phasors), the crank twist
+ * (nose - flywheel) and the nose's amplitude per order. */
+static void section_peaks(sweep *s, double (*v)[NS], const int *slot, int cs, sweep_result *res)
 {
     const cd_engine *e = s->e;
+    const int K = s->o.n_orders;
+    const sweep_series *sn = &s->sig[slot[s->nose]];
     int k, j;
+    for (k = 0; k < K; ++k) {
+        res->order_stress_pa[cs][k] = 0.0;
+    }
     for (j = 0; j < e->n_conn; ++j) {
         const cd_conn *c = &e->conn[j];
         res->torque_amp_nm[cs][j] = NAN;
-        if (c->kind == CD_CONN_VISCOUS || !present[c->a] || !present[c->b]) {
+        if (c->kind == CD_CONN_VISCOUS || slot[c->a] < 0 || slot[c->b] < 0) {
             continue;
         }
-        res->torque_amp_nm[cs][j] = c->stiffness_nm_per_rad * twist_peak(s, th, v, c->a, c->b);
+        res->torque_amp_nm[cs][j] = c->stiffness_nm_per_rad * twist_peak(s, v, slot, c->a, c->b);
+        if (c->diameter_m > 0.0) {
+            /* nominal shear stress of a solid round section, tau = 16 T / (pi d^3) */
+            const double f = c->stress_factor * 16.0 /
+                             (CD_PI * c->diameter_m * c->diameter_m * c->diameter_m);
+            for (k = 0; k < K; ++k) {
+                /* |z| without hypot's care for overflow (amplitudes are far
+                 * from it); finite values: the larger, as fmax, without its call */
+                double t = f * c->stiffness_nm_per_rad *
+                           sqrt(s->tw.re[k] * s->tw.re[k] + s->tw.im[k] * s->tw.im[k]);
+                double *o = &res->order_stress_pa[cs][k];
+                *o = t > *o ? t : *o;
+            }
+        }
     }
-    res->crank_twist_amp_rad[cs] = twist_peak(s, th, v, s->nose, s->fly);
-    for (k = 0; k < s->o.n_orders; ++k) {
-        res->order_amp_rad[cs][k] = mag(th[k][s->nose]);
-        res->order_stress_pa[cs][k] = 0.0;
+    res->crank_twist_amp_rad[cs] = twist_peak(s, v, slot, s->nose, s->fly);
+    for (k = 0; k < K; ++k) {
+        res->order_amp_rad[cs][k] = sqrt(sn->re[k] * sn->re[k] + sn->im[k] * sn->im[k]);
     }
 }
 
-/* The nominal stresses from the section torques, their largest, and the
- * largest section stress per order. */
-static void stress_peaks(const sweep *s, double complex th[][CD_MAX_MASS], int cs, sweep_result *res)
+/* The nominal stresses from the section torques and their largest. */
+static void stress_peaks(const sweep *s, int cs, sweep_result *res)
 {
     const cd_engine *e = s->e;
-    int k, j;
+    int j;
     res->max_stress_pa[cs] = 0.0;
     for (j = 0; j < e->n_conn; ++j) {
         const cd_conn *c = &e->conn[j];
@@ -516,28 +406,24 @@ static void stress_peaks(const sweep *s, double complex th[][CD_MAX_MASS], int c
         if (isnan(res->torque_amp_nm[cs][j]) || !(c->diameter_m > 0.0)) {
             continue;
         }
-        /* nominal shear stress of a solid round section, tau = 16 T / (pi d^3) */
         f = c->stress_factor * 16.0 / (CD_PI * c->diameter_m * c->diameter_m * c->diameter_m);
         res->stress_amp_pa[cs][j] = res->torque_amp_nm[cs][j] * f;
         res->max_stress_pa[cs] = fmax(res->max_stress_pa[cs], res->stress_amp_pa[cs][j]);
-        for (k = 0; k < s->o.n_orders; ++k) {
-            res->order_stress_pa[cs][k] = fmax(res->order_stress_pa[cs][k],
-                                               f * c->stiffness_nm_per_rad * mag(th[k][c->a] - th[k][c->b]));
-        }
     }
 }
 
-/* The peaks of one case's signals from th (per order per mass): the angle
+/* The peaks of one case's signals from the masses' series (s->sig[0..nl),
+ * slot and list as synth_angles'): the angle
  * of every mass and the mean angle are synthesised (two per transform);
  * the twists, the section torques and the crank twist are linear in them,
  * so they are formed sample by sample from those (exactly the synthesis of
- * their own spectra, without their own transforms). */
-void sweep_peaks(sweep *s, double complex th[][CD_MAX_MASS], int cs, sweep_result *res)
+ * their own spectra, without their own transforms), their series order by
+ * order from the masses'. */
+void sweep_peaks(sweep *s, const int *slot, const int *list, int nl, int cs, sweep_result *res)
 {
     double (*v)[NS] = s->v; /* the sweep's own scratch: no allocation per speed */
-    int present[CD_MAX_MASS], list[CD_MAX_MASS], nl = 0;
-    synth_angles(s, th, v, present, list, &nl, cs, res);
+    synth_angles(s, v, slot, list, nl, cs, res);
     angle_peaks(s, v, list, nl, cs, res);
-    section_peaks(s, th, v, present, cs, res);
-    stress_peaks(s, th, cs, res);
+    section_peaks(s, v, slot, cs, res);
+    stress_peaks(s, cs, res);
 }
