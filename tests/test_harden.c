@@ -176,11 +176,14 @@ static void test_sim_out(void **state)
                          x),
                      1);
     assert_non_null(strstr(out_buf, "No space left on device"));
-    (void)run("\"%s\" sim " RUBY " --rpm 2000 --load 0.5 --seconds 3600 --out %s/big.csv & "
-              "sleep 2; kill -TERM $!; wait",
-              x, dir);
+    /* the signal once the run has started writing (its warning seen; up
+     * to 50 s, so that a slow build or a busy machine does not decide) */
+    (void)run("\"%s\" sim " RUBY " --rpm 2000 --load 0.5 --seconds 3600 --out %s/big.csv 2> %s/err & "
+              "p=$!; i=0; while [ $i -lt 500 ] && ! grep -q \"will hold\" %s/err; do sleep 0.1; i=$((i+1)); done; "
+              "kill -TERM $p; wait; cat %s/err",
+              x, dir, dir, dir, dir);
     assert_non_null(strstr(out_buf, "warning: --out will hold"));
-    assert_int_equal(run("ls -A %s | grep -v -e ^fff -e ^link$ -e ^target$", dir), 1);
+    assert_int_equal(run("ls -A %s | grep -v -e ^fff -e ^link$ -e ^target$ -e ^err$", dir), 1);
     assert_string_equal(out_buf, "");
     drop(dir);
 }
