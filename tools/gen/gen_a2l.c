@@ -85,6 +85,12 @@ typedef struct {
     const gen_a2l_options *opt;
 } a2l;
 
+/* The tables' has_health (gen_fields.c): the health entries appear with it. */
+static int health_of(const cd_gen *g)
+{
+    return g->has_ageing || g->has_fatigue;
+}
+
 /* A name for a format in a COMPU_METHOD's identifier (q may be negative). */
 static void q_tag(int q, char *out, size_t cap)
 {
@@ -119,6 +125,7 @@ static void cm_name(int q, const char *unit, char *out, size_t cap)
 }
 
 /* The conversions every object below uses (fixed build), each once. */
+#define A2L_MAX_CONV 24
 typedef struct {
     int q;
     const char *unit;
@@ -139,13 +146,21 @@ static int conv_list(const cd_gen *g, conv *c)
     c[n].q = g->q_gap, c[n++].unit = "m";
     c[n].q = g->q_load, c[n++].unit = "1";
     c[n].q = g->q_gas, c[n++].unit = "N m";
+    if (health_of(g)) {
+        c[n].q = g->q_damage, c[n++].unit = "1";
+        c[n].q = g->q_damage_rate, c[n++].unit = "1/h";
+        c[n].q = g->q_age_hours, c[n++].unit = "h";
+        c[n].q = g->q_fat_inv, c[n++].unit = "1/Pa";
+        c[n].q = g->q_fat_inv_u, c[n++].unit = "1/Pa";
+        c[n].q = g->q_sn, c[n++].unit = "1";
+    }
     return n;
 }
 
 static void write_compu_methods(a2l *w)
 {
-    conv c[16];
-    char name[96], seen[16][96];
+    conv c[A2L_MAX_CONV];
+    char name[96], seen[A2L_MAX_CONV][96];
     int n = conv_list(w->g, c), i, j, n_seen = 0;
     for (i = 0; i < n; ++i) {
         int dup = 0;
@@ -164,6 +179,23 @@ static void write_compu_methods(a2l *w)
                 "    /end COMPU_METHOD\n",
                 name, c[i].q, c[i].q, c[i].unit, ldexp(1.0, -c[i].q));
     }
+}
+
+/* fatigue_max_section: the tables' section index, named (health only) */
+static void write_section_conversion(a2l *w)
+{
+    int i;
+    fprintf(w->f,
+            "    /begin COMPU_METHOD CM_section \"a section of the shaft by its index\"\n"
+            "      TAB_VERB \"%%2.0\" \"\"\n"
+            "      COMPU_TAB_REF CV_section\n"
+            "    /end COMPU_METHOD\n"
+            "    /begin COMPU_VTAB CV_section \"the shaft's sections\" TAB_VERB %d\n",
+            w->g->n_section);
+    for (i = 0; i < w->g->n_section; ++i) {
+        fprintf(w->f, "      %d \"%s\"\n", i, w->g->section_name[i]);
+    }
+    fprintf(w->f, "    /end COMPU_VTAB\n");
 }
 
 /* The status flags (CD_FLAG_* of crankdamp.h) as bits of cd_output.flags. */
@@ -192,9 +224,13 @@ static void write_flags(a2l *w, long offset)
         {"flag_over_temp", "oil above its limit", CD_FLAG_OVER_TEMP},
         {"flag_over_stress", "a section above the stress limit", CD_FLAG_OVER_STRESS},
         {"flag_torque_clamped", "external torque NaN or beyond its range", CD_FLAG_TORQUE_CLAMPED},
+        /* the health counters' own (last: only with them) */
+        {"flag_rf_overflow", "a rainflow residue was full: its oldest range closed as a half cycle",
+         CD_FLAG_RF_OVERFLOW},
     };
+    const size_t n = sizeof flags / sizeof flags[0] - (health_of(w->g) ? 0u : 1u);
     size_t i;
-    for (i = 0; i < sizeof flags / sizeof flags[0]; ++i) {
+    for (i = 0; i < n; ++i) {
         fprintf(w->f,
                 "    /begin MEASUREMENT %s \"%s (cd_output.flags)\"\n"
                 "      ULONG CM_flag 0 0 0 1\n"
@@ -243,6 +279,48 @@ static void measurement(a2l *w, const char *name, const char *about, int q, cons
             "      PHYS_UNIT \"%s\"\n"
             "    /end MEASUREMENT\n",
             name, about, type, cm, lo, hi, w->opt->output_symbol, offset, unit);
+}
+
+/* The full scale of format q: what a fixed output saturates at. */
+static double full_scale(int q)
+{
+    return ldexp(2147483647.0, -q);
+}
+
+/* The group CD_OUT_HEALTH of cd_output from off (after flags): the oil's
+ * consumed life and hours left, per counted section j (its section
+ * fat_section[j], by name) the damage and its rate, the most damaged
+ * section (the tables' index, named by CV_section).  Limits: the fixed
+ * formats' full scale, where the fixed build saturates (2 lives used,
+ * 4 lives of damage, 128 lives an hour with the generator's formats), in
+ * both builds; the hours up to the core's cap, age_remaining_max_h. */
+static void write_health_measurements(a2l *w, long off)
+{
+    const cd_gen *g = w->g;
+    const long o_damage = off + 8, o_rate = o_damage + 4L * CD_TABLE_MAX_FATIGUE;
+    char name[128], about[160];
+    int j;
+    measurement(w, "oil_life_used", "consumed fraction of the oil's life (1: at its end point)", g->q_load, "1",
+                0.0, full_scale(g->q_load), off);
+    measurement(w, "oil_life_remaining_h", "hours of oil life left at the present temperature", g->q_age_hours,
+                "h", 0.0, fmin(g->age_remaining_max_h, full_scale(g->q_age_hours)), off + 4);
+    for (j = 0; j < g->n_fat; ++j) {
+        const char *sec = g->section_name[g->fat_section[j]];
+        snprintf(name, sizeof name, "fatigue_damage.%s", sec);
+        snprintf(about, sizeof about, "Miner damage of section %s, closed cycles", sec);
+        measurement(w, name, about, g->q_damage, "1", 0.0, full_scale(g->q_damage), o_damage + 4L * j);
+        snprintf(name, sizeof name, "fatigue_damage_rate_per_h.%s", sec);
+        snprintf(about, sizeof about, "damage rate of section %s over the last window", sec);
+        measurement(w, name, about, g->q_damage_rate, "1/h", 0.0, full_scale(g->q_damage_rate),
+                    o_rate + 4L * j);
+    }
+    fprintf(w->f,
+            "    /begin MEASUREMENT fatigue_max_section \"the section with the most damage\"\n"
+            "      ULONG CM_section 0 0 0 %d\n"
+            "      ECU_ADDRESS 0x0\n"
+            "      SYMBOL_LINK \"%s\" %ld\n"
+            "    /end MEASUREMENT\n",
+            g->n_section - 1, w->opt->output_symbol, o_rate + 4L * CD_TABLE_MAX_FATIGUE);
 }
 
 /* cd_output, member by member (core/crankdamp.h), at 4 bytes each */
@@ -304,6 +382,9 @@ static void write_measurements(a2l *w)
             "      SYMBOL_LINK \"%s\" %ld\n"
             "    /end MEASUREMENT\n",
             w->opt->output_symbol, off + 44);
+    if (health_of(g)) {
+        write_health_measurements(w, off + 52);
+    }
 }
 
 /* ---- calibratable tables ---------------------------------------------- */
@@ -356,6 +437,18 @@ static void write_characteristics(a2l *w)
                          limit_of(w, g->stress_limit_pa, g->q_stress));
     characteristic_value(w, "oil_limit_degc", "over-temperature flag threshold", g->q_temp, "degC",
                          g->temp_min_degc, g->temp_max_degc);
+    if (g->has_ageing) {
+        characteristic_value(w, "age_remaining_max_h", "oil hours left held at this", g->q_age_hours, "h", 0.0,
+                             full_scale(g->q_age_hours));
+    }
+    if (g->has_fatigue) {
+        characteristic_value(w, "fat_inv_limit", "1 / the fatigue limit (the S-N knee's stress)", g->q_fat_inv,
+                             "1/Pa", 0.0, limit_of(w, g->fat_inv_limit, g->q_fat_inv));
+        characteristic_value(w, "fat_inv_ultimate", "1 / the ultimate shear strength (mean-stress correction)",
+                             g->q_fat_inv_u, "1/Pa", 0.0, limit_of(w, g->fat_inv_ultimate, g->q_fat_inv_u));
+        characteristic_value(w, "sn_inv_knee", "1 / the S-N knee's cycles", g->q_sn, "1", 0.0,
+                             limit_of(w, g->sn_inv_knee, g->q_sn));
+    }
     conv_of(w, g->q_eta, "Pa s", cm, sizeof cm, &type);
     snprintf(sym, sizeof sym, "%s_eta", g->name);
     fprintf(w->f,
@@ -424,6 +517,9 @@ static void write_all(a2l *w, const char *generator)
         write_compu_methods(w);
     }
     write_flag_conversion(w);
+    if (health_of(w->g)) {
+        write_section_conversion(w);
+    }
     write_record_layouts(w);
     write_measurements(w);
     write_characteristics(w);
