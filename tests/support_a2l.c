@@ -124,8 +124,9 @@ double sa_phys_of(const sa_file *a, const char *type, const char *conv, const un
     } else {
         const int b = sa_find_block(a, "COMPU_METHOD", conv);
         int c;
-        assert_true(b >= 0);
-        assert_true(sa_is(a, b + 4, "LINEAR"));
+        if (b < 0 || !sa_is(a, b + 4, "LINEAR")) {
+            fail_msg("COMPU_METHOD %s: %s", conv, b < 0 ? "not defined" : "not LINEAR");
+        }
         c = sa_in_block(a, b, "COEFFS_LINEAR");
         assert_true(c > 0 && c + 1 < a->n);
         return strtod(a->tok[c], NULL) * x + strtod(a->tok[c + 1], NULL);
@@ -136,13 +137,18 @@ double sa_phys_of(const sa_file *a, const char *type, const char *conv, const un
 const char *sa_verbal(const sa_file *a, const char *conv, unsigned v)
 {
     int b = sa_find_block(a, "COMPU_METHOD", conv), r, n, i;
-    assert_true(b >= 0 && sa_is(a, b + 4, "TAB_VERB"));
+    if (b < 0 || !sa_is(a, b + 4, "TAB_VERB")) {
+        fail_msg("COMPU_METHOD %s: %s", conv, b < 0 ? "not defined" : "not TAB_VERB");
+    }
     r = sa_in_block(a, b, "COMPU_TAB_REF");
     assert_true(r > 0);
     b = sa_find_block(a, "COMPU_VTAB", a->tok[r]);
-    assert_true(b >= 0 && sa_is(a, b + 4, "TAB_VERB"));
+    if (b < 0 || !sa_is(a, b + 4, "TAB_VERB")) {
+        fail_msg("COMPU_VTAB %s: %s", a->tok[r], b < 0 ? "not defined" : "not TAB_VERB");
+    }
     n = atoi(a->tok[b + 5]);
     for (i = 0; i < n; ++i) {
+        assert_false(sa_is(a, b + 6 + 2 * i, "/end") || sa_is(a, b + 7 + 2 * i, "/end"));
         if (strtoul(a->tok[b + 6 + 2 * i], NULL, 10) == v) {
             return a->tok[b + 7 + 2 * i];
         }

@@ -302,8 +302,9 @@ static void check_index_and_flag(const sa_file *a, const run *r)
     assert_true(m.lo == 0.0 && m.hi == (double)(g->n_section - 1));
     for (i = 0; i < g->n_section; ++i) {
         name = sa_verbal(a, m.conv, (unsigned)i);
-        assert_non_null(name);
-        assert_string_equal(name, g->section_name[i]);
+        if (name == NULL || strcmp(name, g->section_name[i]) != 0) {
+            fail_msg("%s: section %d is '%s', named '%s'", m.conv, i, g->section_name[i], name ? name : "(none)");
+        }
     }
     memcpy(&v, r->raw + m.offset, 4);
     assert_int_equal(v, (uint32_t)r->si.fatigue_max_section);
