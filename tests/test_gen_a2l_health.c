@@ -254,6 +254,8 @@ static const char *real_type(const run *r)
 /* Every real health output: offset, data type, conversion, limits. */
 static void check_outputs(const sa_file *a, const run *r)
 {
+    double worst = 0.0;
+    const char *worst_name = "";
     int i;
     for (i = 0; i < r->n; ++i) {
         const field *f = &r->f[i];
@@ -284,7 +286,13 @@ static void check_outputs(const sa_file *a, const run *r)
         if (!(phys >= m.lo && phys <= m.hi)) {
             fail_msg("%s: %.9g outside the limits %.9g .. %.9g", f->name, phys, m.lo, m.hi);
         }
+        if (f->dbl > 0.0 && fabs(phys - f->dbl) / f->dbl > worst) {
+            worst = fabs(phys - f->dbl) / f->dbl;
+            worst_name = f->name;
+        }
     }
+    print_message("%s: the A2L's values against the double core: at most %.2e relative (%s)\n",
+                  r->fixed ? "fixed" : "float", worst, worst_name);
 }
 
 /* the most damaged section (an index named by a COMPU_VTAB) and the
