@@ -24,6 +24,13 @@
  * and unit.  Float build: FLOAT32_IEEE and NO_COMPU_METHOD.  Limits: the
  * generator's steady worst case times its head-room (the range it sized
  * the formats for), within what the format can hold.
+ *
+ * Tables with the health counters (has_health: has_ageing or
+ * has_fatigue, `crankdamp tables --health`) add the group CD_OUT_HEALTH
+ * of cd_output (the oil's life used and hours left, per counted section
+ * the damage and its rate, the most damaged section through a COMPU_VTAB
+ * of the sections, the rainflow overflow bit) and the health scalars of
+ * cd_tables as VALUEs; without, the file is what it was before them.
  */
 #include "gen_a2l.h"
 
@@ -124,8 +131,9 @@ static void cm_name(int q, const char *unit, char *out, size_t cap)
     snprintf(out, cap, "CM_%s_%s", ut[0] != '\0' ? ut : "1", qt);
 }
 
-/* The conversions every object below uses (fixed build), each once. */
 #define A2L_MAX_CONV 24
+
+/* The conversions every object below uses (fixed build), each once. */
 typedef struct {
     int q;
     const char *unit;
