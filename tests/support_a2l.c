@@ -172,3 +172,56 @@ void sa_check_nesting(const sa_file *a)
     assert_int_equal(depth, 0);
 }
 
+
+void sa_ident(const char *prefix, const char *name, char *out, size_t cap)
+{
+    const char *q;
+    size_t n;
+    assert_true(strlen(prefix) + 1 + 2 * strlen(name) < cap);
+    strcpy(out, prefix);
+    strcat(out, ".");
+    n = strlen(out);
+    for (q = name; *q != '\0'; ++q) {
+        if (*q == '-') {
+            out[n++] = '_';
+            out[n++] = '_';
+        } else {
+            out[n++] = *q;
+        }
+    }
+    out[n] = '\0';
+}
+
+static int sa_ident_ok(const char *s)
+{
+    const char *q;
+    if (!((s[0] >= 'a' && s[0] <= 'z') || (s[0] >= 'A' && s[0] <= 'Z') || s[0] == '_')) {
+        return 0;
+    }
+    for (q = s; *q != '\0'; ++q) {
+        const char c = *q;
+        if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+              c == '.' || c == '[' || c == ']')) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+int sa_check_identifiers(const sa_file *a)
+{
+    static const char *const kinds[] = {"MEASUREMENT", "CHARACTERISTIC", "COMPU_METHOD", "COMPU_VTAB",
+                                        "RECORD_LAYOUT"};
+    int i, k, n = 0;
+    for (i = 0; i + 2 < a->n; ++i) {
+        for (k = 0; k < (int)(sizeof kinds / sizeof kinds[0]); ++k) {
+            if (sa_is(a, i, "/begin") && sa_is(a, i + 1, kinds[k])) {
+                if (!sa_ident_ok(a->tok[i + 2])) {
+                    fail_msg("%s '%s' is not an ASAP2 identifier", kinds[k], a->tok[i + 2]);
+                }
+                ++n;
+            }
+        }
+    }
+    return n;
+}

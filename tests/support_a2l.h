@@ -7,6 +7,8 @@
 #ifndef CD_SUPPORT_A2L_H
 #define CD_SUPPORT_A2L_H
 
+#include <stddef.h>
+
 #define SA_MAX_TOK 80000
 
 typedef struct {
@@ -52,6 +54,16 @@ double sa_phys_of(const sa_file *a, const char *type, const char *conv, const un
 /* The verbal value of v in the COMPU_VTAB of the TAB_VERB method conv
  * (NULL: none). */
 const char *sa_verbal(const sa_file *a, const char *conv, unsigned v);
+
+/* The identifier a mass or section name has in the file: prefix "." name
+ * with every '-' written "__" (ASAM MCD-2 MC identifiers hold letters,
+ * digits, '_' and '.' only). */
+void sa_ident(const char *prefix, const char *name, char *out, size_t cap);
+
+/* Every block's name (MEASUREMENT, CHARACTERISTIC, COMPU_METHOD,
+ * COMPU_VTAB, RECORD_LAYOUT) a valid ASAP2 identifier: a letter or '_'
+ * first, then letters, digits, '_', '.', '[' and ']'; returns how many. */
+int sa_check_identifiers(const sa_file *a);
 
 /* Every /begin has its /end, in order. */
 void sa_check_nesting(const sa_file *a);

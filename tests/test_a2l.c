@@ -11,6 +11,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "support_a2l.h"
 #include "support_core.h"
 
 #include "gen_a2l.h"
@@ -239,6 +240,7 @@ static int check_conversions(const a2l_file *a, const cd_gen *g)
 static void member_of(const cd_gen *g, const char *name, char *out, size_t cap)
 {
     const char *dot = strchr(name, '.');
+    char id[2 * 64 + 2];
     int i;
     if (strncmp(name, "flag_", 5) == 0) {
         snprintf(out, cap, "flags");
@@ -249,13 +251,15 @@ static void member_of(const cd_gen *g, const char *name, char *out, size_t cap)
         return;
     }
     for (i = 0; i < g->ssm.n_dof; ++i) {
-        if (strcmp(dot + 1, g->mass_name[i]) == 0) {
+        sa_ident("", g->mass_name[i], id, sizeof id);
+        if (strcmp(dot, id) == 0) {
             snprintf(out, cap, "%.*s[%d]", (int)(dot - name), name, i);
             return;
         }
     }
     for (i = 0; i < g->n_section; ++i) {
-        if (strcmp(dot + 1, g->section_name[i]) == 0) {
+        sa_ident("", g->section_name[i], id, sizeof id);
+        if (strcmp(dot, id) == 0) {
             snprintf(out, cap, "%.*s[%d]", (int)(dot - name), name, i);
             return;
         }
@@ -308,6 +312,21 @@ static void check_offsets(const a2l_file *a, const cd_gen *g, const char *dir, c
     printf("offsets: %d SYMBOL_LINK offsets agree with arm-none-eabi-gcc (%s)\n", n, defs);
 }
 
+/* Every name in the file an ASAP2 identifier (the reference's section
+ * names hold '-'), at least one per MEASUREMENT. */
+static void check_identifiers(const char *path, int n_meas)
+{
+    sa_file *f = calloc(1, sizeof *f);
+    int n;
+    assert_non_null(f);
+    sa_load(f, path);
+    n = sa_check_identifiers(f);
+    printf("identifiers: %d block names valid\n", n);
+    assert_true(n > n_meas);
+    free(f->text);
+    free(f);
+}
+
 static void run_case(int fixed, int sized)
 {
     cd_gen *g = sc_reference_gen();
@@ -330,6 +349,7 @@ static void run_case(int fixed, int sized)
     load(a, path);
     check_blocks(a);
     n_meas = check_references(a);
+    check_identifiers(path, n_meas);
     n_conv = fixed ? check_conversions(a, g) : 0;
     snprintf(defs, sizeof defs, "-DCD_NUM=%s", fixed ? "CD_NUM_FIXED" : "CD_NUM_FLOAT");
     if (sized) {
@@ -391,6 +411,29 @@ static void test_too_small(void **state)
     free(g);
 }
 
+/* Two masses whose names meet in one identifier ('-' is written "__"):
+ * refused, naming both, and no file. */
+static void test_names_collide(void **state)
+{
+    cd_gen *g = sc_reference_gen();
+    gen_a2l_options opt;
+    cd_err err;
+    char dir[] = "/tmp/cd_test_a2l_XXXXXX", path[256];
+    (void)state;
+    assert_non_null(mkdtemp(dir));
+    gen_a2l_options_default(&opt);
+    strcpy(g->mass_name[0], "nose-a");
+    strcpy(g->mass_name[3], "nose__a");
+    memset(&err, 0, sizeof err);
+    assert_int_not_equal(gen_write_a2l(g, &opt, dir, "crankdamp test", &err), 0);
+    assert_non_null(strstr(err.msg, "'nose-a' and 'nose__a' have the same A2L identifier 'nose__a'"));
+    assert_string_equal(err.field, "name");
+    snprintf(path, sizeof path, "%s/ruby70.a2l", dir);
+    assert_int_not_equal(access(path, F_OK), 0);
+    assert_int_equal(rmdir(dir), 0);
+    free(g);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -398,6 +441,7 @@ int main(void)
         cmocka_unit_test(test_float),
         cmocka_unit_test(test_fixed_sized),
         cmocka_unit_test(test_too_small),
+        cmocka_unit_test(test_names_collide),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -228,13 +228,13 @@ static void run_core(run *r, const cd_gen *g, int fixed)
     for (j = 0; j < g->n_fat; ++j) {
         const char *sec = g->section_name[g->fat_section[j]];
         const double tol = 1e-2 * r->dbl.fatigue_damage[j] + lsb_d;
-        snprintf(name, sizeof name, "fatigue_damage.%s", sec);
+        sa_ident("fatigue_damage", sec, name, sizeof name);
         snprintf(member, sizeof member, "fatigue_damage[%d]", j);
         add(r, name, member, r->lay.fatigue_damage + 4L * j, g->q_damage, r->si.fatigue_damage[j],
             r->dbl.fatigue_damage[j], tol);
         /* the rate: (damage - damage a window ago) / window, both ends
          * within the damage's tolerance */
-        snprintf(name, sizeof name, "fatigue_damage_rate_per_h.%s", sec);
+        sa_ident("fatigue_damage_rate_per_h", sec, name, sizeof name);
         snprintf(member, sizeof member, "fatigue_damage_rate_per_h[%d]", j);
         add(r, name, member, r->lay.fatigue_damage_rate_per_h + 4L * j, g->q_damage_rate,
             r->si.fatigue_damage_rate_per_h[j], r->dbl.fatigue_damage_rate_per_h[j],
@@ -432,6 +432,7 @@ static void health_case(int fixed, int sized)
     assert_non_null(a);
     write_and_load(g, fixed, sized, dir, a);
     sa_check_nesting(a);
+    (void)sa_check_identifiers(a);
     run_core(r, g, fixed);
     assert_int_equal(health_measurements(a), 2 + 2 * g->n_fat + 1 + 1);
     assert_int_equal(sa_count_blocks(a, "MEASUREMENT", "fatigue_damage."), g->n_fat);
@@ -476,6 +477,7 @@ static void no_health_case(int fixed)
     assert_false(g->has_ageing || g->has_fatigue);
     write_and_load(g, fixed, 0, dir, a);
     sa_check_nesting(a);
+    (void)sa_check_identifiers(a);
     assert_true(sa_count_blocks(a, "MEASUREMENT", "") > 0);
     assert_int_equal(health_measurements(a), 0);
     assert_int_equal(health_characteristics(a), 0);

@@ -122,6 +122,49 @@ static void unit_tag(const char *unit, char *out, size_t cap)
     out[n] = '\0';
 }
 
+/* The ASAP2 identifier of a mass or section name (ASAM MCD-2 MC: letters,
+ * digits, '_', '.' between the parts): a name may hold '-' (a mass name,
+ * and the '-' that joins a section's two masses), which becomes "__"
+ * (gen_write_a2l refuses two names that meet in one identifier). */
+static void a2l_ident(const char *prefix, const char *name, char *out, size_t cap)
+{
+    size_t n = (size_t)snprintf(out, cap, "%s%s", prefix, prefix[0] != '\0' ? "." : "");
+    for (; *name != '\0' && n + 2 < cap; ++name) {
+        if (*name == '-') {
+            out[n++] = '_';
+            out[n++] = '_';
+        } else {
+            out[n++] = *name;
+        }
+    }
+    out[n] = '\0';
+}
+
+/* Two masses or two sections whose identifiers are the same: -1 and err. */
+static int a2l_names_unique(const cd_gen *g, cd_err *err)
+{
+    char a[2 * CD_NAME_LEN + 2], b[2 * CD_NAME_LEN + 2];
+    int kind, i, j;
+    for (kind = 0; kind < 2; ++kind) {
+        const int n = kind == 0 ? g->ssm.n_dof : g->n_section;
+        for (i = 0; i < n; ++i) {
+            a2l_ident("", kind == 0 ? g->mass_name[i] : g->section_name[i], a, sizeof a);
+            for (j = i + 1; j < n; ++j) {
+                a2l_ident("", kind == 0 ? g->mass_name[j] : g->section_name[j], b, sizeof b);
+                if (strcmp(a, b) == 0) {
+                    return cd_err_set(err, g->source, 0, "name",
+                                      "%s '%s' and '%s' have the same A2L identifier '%s' ('-' is written "
+                                      "\"__\"); rename one",
+                                      kind == 0 ? "masses" : "sections",
+                                      kind == 0 ? g->mass_name[i] : g->section_name[i],
+                                      kind == 0 ? g->mass_name[j] : g->section_name[j], a);
+                }
+            }
+        }
+    }
+    return 0;
+}
+
 /* The conversion's name for values of format q in unit: CM_<unit>_Q<q>. */
 static void cm_name(int q, const char *unit, char *out, size_t cap)
 {
@@ -314,10 +357,10 @@ static void write_health_measurements(a2l *w, long off)
                 "h", 0.0, fmin(g->age_remaining_max_h, full_scale(g->q_age_hours)), off + 4);
     for (j = 0; j < g->n_fat; ++j) {
         const char *sec = g->section_name[g->fat_section[j]];
-        snprintf(name, sizeof name, "fatigue_damage.%s", sec);
+        a2l_ident("fatigue_damage", sec, name, sizeof name);
         snprintf(about, sizeof about, "Miner damage of section %s, closed cycles", sec);
         measurement(w, name, about, g->q_damage, "1", 0.0, full_scale(g->q_damage), o_damage + 4L * j);
-        snprintf(name, sizeof name, "fatigue_damage_rate_per_h.%s", sec);
+        a2l_ident("fatigue_damage_rate_per_h", sec, name, sizeof name);
         snprintf(about, sizeof about, "damage rate of section %s over the last window", sec);
         measurement(w, name, about, g->q_damage_rate, "1/h", 0.0, full_scale(g->q_damage_rate),
                     o_rate + 4L * j);
@@ -344,18 +387,18 @@ static void write_measurements(a2l *w)
     int i;
     char name[128], about[160];
     for (i = 0; i < g->ssm.n_dof; ++i) {
-        snprintf(name, sizeof name, "angle_rad.%s", g->mass_name[i]);
+        a2l_ident("angle_rad", g->mass_name[i], name, sizeof name);
         snprintf(about, sizeof about, "angle of %s about the mean rotation", g->mass_name[i]);
         measurement(w, name, about, g->q_angle, "rad", -a, a, 4L * i);
-        snprintf(name, sizeof name, "speed_rad_per_s.%s", g->mass_name[i]);
+        a2l_ident("speed_rad_per_s", g->mass_name[i], name, sizeof name);
         snprintf(about, sizeof about, "speed of %s about the mean rotation", g->mass_name[i]);
         measurement(w, name, about, g->q_speed, "rad/s", -s, s, 4L * (mm + i));
     }
     for (i = 0; i < g->n_section; ++i) {
-        snprintf(name, sizeof name, "torque_nm.%s", g->section_name[i]);
+        a2l_ident("torque_nm", g->section_name[i], name, sizeof name);
         snprintf(about, sizeof about, "torque of section %s", g->section_name[i]);
         measurement(w, name, about, g->q_torque, "N m", -t, t, 4L * (2 * mm + i));
-        snprintf(name, sizeof name, "stress_pa.%s", g->section_name[i]);
+        a2l_ident("stress_pa", g->section_name[i], name, sizeof name);
         snprintf(about, sizeof about, "nominal shear stress of section %s (x its factor)",
                  g->section_name[i]);
         measurement(w, name, about, g->q_stress, "Pa", -p, p, 4L * (2 * mm + ms + i));
@@ -549,7 +592,7 @@ int gen_write_a2l(const cd_gen *g, const gen_a2l_options *opt, const char *dir,
                           "cannot hold the engine's %d and %d", opt->output_max_mass,
                           opt->output_max_section, g->ssm.n_dof, g->n_section);
     }
-    if (cd_out_open(&o, dst, err) != 0) {
+    if (a2l_names_unique(g, err) != 0 || cd_out_open(&o, dst, err) != 0) {
         return -1;
     }
     w.g = g;
