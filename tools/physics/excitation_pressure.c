@@ -203,20 +203,39 @@ typedef struct {
 /* [H] eq. 9.25 solved for dp: with the polytropic exponent n standing for
  * the ratio of specific heats (wall heat loss lumped into n),
  * dp/dth = ((n - 1) / V) dQ/dth - n (p / V) dV/dth.  Without heat it is
- * p V^n = const exactly. */
-static double cycle_rhs(const cycle *cy, double th_rad, double p)
+ * p V^n = const exactly.  The equation is linear in p: dp/dth = a - b p
+ * with a = (n - 1) dQ/dth / V and b = n (dV/dth) / V depending on the
+ * angle alone, so one evaluation of the geometry and the heat release
+ * serves every stage of RK4 at that angle. */
+typedef struct {
+    double th_rad, a, b;
+} node;
+
+static node cycle_node(const cycle *cy, double th_rad)
 {
-    double v = cy->v_c + cy->area * excitation_piston_x_m(cy->r, cy->lam, th_rad);
-    double dv = cy->area * excitation_dx_dtheta_m(cy->r, cy->lam, th_rad);
+    node q;
+    double s = sin(th_rad), c = cos(th_rad);
+    double root = sqrt(1.0 - cy->lam * cy->lam * s * s);
+    /* excitation_piston_x_m and excitation_dx_dtheta_m with one sin and
+     * cos (sin 2th / 2 = sin th cos th) */
+    double x = cy->r * (1.0 - c) + cy->r * cy->lam * s * s / (1.0 + root);
+    double dx = cy->r * (s + cy->lam * s * c / root);
+    double v = cy->v_c + cy->area * x;
     double dq = 0.0;
     if (cy->q_j > 0.0) {
         dq = cy->q_j * excitation_wiebe_rate_per_rad(cy->pr, th_rad / DEG);
     }
-    return ((cy->n - 1.0) * dq - cy->n * p * dv) / v;
+    q.th_rad = th_rad;
+    q.a = (cy->n - 1.0) * dq / v;
+    q.b = cy->n * cy->area * dx / v;
+    return q;
 }
 
-/* Classical RK4 from th0 to th1 (rad) in equal sub-steps no longer than h. */
-static double cycle_march(const cycle *cy, double th0, double th1, double p, double h)
+/* Classical RK4 from th0 to th1 (rad) in equal sub-steps no longer than h;
+ * the nodes are the steps' ends and midpoints, *at the one at th0 on entry
+ * (evaluated if it is not) and the one at th1 on return. */
+static double cycle_march(const cycle *cy, double th0, double th1, double p, double h,
+                          node *at)
 {
     double span = th1 - th0;
     int steps, k;
@@ -229,15 +248,27 @@ static double cycle_march(const cycle *cy, double th0, double th1, double p, dou
         steps = 1;
     }
     dt = span / (double)steps;
+    if (at->th_rad != th0) {
+        *at = cycle_node(cy, th0);
+    }
     for (k = 0; k < steps; ++k) {
         double t = th0 + dt * (double)k;
-        double k1 = cycle_rhs(cy, t, p);
-        double k2 = cycle_rhs(cy, t + 0.5 * dt, p + 0.5 * dt * k1);
-        double k3 = cycle_rhs(cy, t + 0.5 * dt, p + 0.5 * dt * k2);
-        double k4 = cycle_rhs(cy, t + dt, p + dt * k3);
+        node mid = cycle_node(cy, t + 0.5 * dt);
+        node end = cycle_node(cy, k + 1 == steps ? th1 : th0 + dt * (double)(k + 1));
+        double k1 = at->a - at->b * p;
+        double k2 = mid.a - mid.b * (p + 0.5 * dt * k1);
+        double k3 = mid.a - mid.b * (p + 0.5 * dt * k2);
+        double k4 = end.a - end.b * (p + dt * k3);
         p += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        *at = end;
     }
     return p;
+}
+
+/* Cylinder volume (m^3) at th_rad. */
+static double cycle_volume_m3(const cycle *cy, double th_rad)
+{
+    return cy->v_c + cy->area * excitation_piston_x_m(cy->r, cy->lam, th_rad);
 }
 
 typedef struct {
@@ -270,9 +301,11 @@ static double blend_down(double u)
     return 0.5 * (1.0 + cos(PI * u));
 }
 
-/* The closed cycle of e at heat_load; returns the RK4 sub-step (rad):
- * 0.02 deg, and at least 200 steps across the shortest burn, so that RK4's
- * error is far below what the tests resolve. */
+/* The closed cycle of e at heat_load; returns the RK4 sub-step (rad) of
+ * the burns: 0.02 deg, and at least 200 steps across the shortest burn, so
+ * that RK4's error is far below what the tests resolve (on the Ruby 7.0
+ * reference 2e-9 of the peak pressure against a 0.0025 deg integration:
+ * tests/test_pressure_accuracy.c). */
 static double cycle_setup(const cd_engine *e, double heat_load, cycle *cy)
 {
     const cd_pressure *pr = &e->pressure;
@@ -299,17 +332,23 @@ static double cycle_setup(const cd_engine *e, double heat_load, cycle *cy)
     return h_rad;
 }
 
-/* The closed cycle, marched from intake valve closing (BDC, -180 deg) at
- * p_in through every requested angle in it (and the kinks: the start of
- * each burn) to exhaust valve opening (BDC, 180 deg): p_pa of the angles
- * in the closed cycle, and *p_evo. */
+/* RK4's sub-step after the nominal end of every burn (deg), where the
+ * right-hand side is smooth and slow: the expansion and the Wiebe tails. */
+#define CYCLE_TAIL_STEP_DEG 0.25
+
+/* The closed cycle from intake valve closing (BDC, -180 deg) at p_in:
+ * exact (p V^n = const) up to the first burn's start, or throughout when
+ * no heat is released; from there marched by RK4 through every requested
+ * angle (and the kinks: the start of each burn) to exhaust valve opening
+ * (BDC, 180 deg): p_pa of the angles in the closed cycle, and *p_evo. */
 static int closed_cycle(const cd_engine *e, const cycle *cy, double h_rad, int n,
                         const double *angle_deg, double p_in, double *p_pa,
                         double *p_evo, cd_err *err)
 {
     const cd_pressure *pr = &e->pressure;
     target *tg = malloc(((size_t)n + 3u) * sizeof *tg);
-    double p, th_prev;
+    double p, th_prev, th_heat_deg = 1e9, th_burnt_deg = -1e9, v_ivc = cycle_volume_m3(cy, -180.0 * DEG);
+    node at;
     int i, j, nt = 0;
     if (tg == NULL) {
         return cd_err_set(err, e->path, 0, "", "out of memory");
@@ -328,6 +367,8 @@ static int closed_cycle(const cd_engine *e, const cycle *cy, double h_rad, int n
         for (j = 0; j < pr->n_wiebe; ++j) {
             tg[nt].th_deg = pr->wiebe_start_deg[j];
             tg[nt++].idx = -1;
+            th_heat_deg = fmin(th_heat_deg, pr->wiebe_start_deg[j]);
+            th_burnt_deg = fmax(th_burnt_deg, pr->wiebe_start_deg[j] + pr->wiebe_duration_deg[j]);
         }
     }
     tg[nt].th_deg = 180.0;
@@ -335,8 +376,17 @@ static int closed_cycle(const cd_engine *e, const cycle *cy, double h_rad, int n
     qsort(tg, (size_t)nt, sizeof *tg, target_cmp);
     p = p_in;
     th_prev = -180.0;
+    at.th_rad = NAN; /* no node yet */
+    at.a = 0.0;
+    at.b = 0.0;
     for (j = 0; j < nt; ++j) {
-        p = cycle_march(cy, th_prev * DEG, tg[j].th_deg * DEG, p, h_rad);
+        if (tg[j].th_deg <= th_heat_deg) {
+            /* no heat released yet: the exact p V^n = p_in V_ivc^n */
+            p = p_in * pow(v_ivc / cycle_volume_m3(cy, tg[j].th_deg * DEG), cy->n);
+        } else {
+            double h = th_prev >= th_burnt_deg ? fmax(h_rad, CYCLE_TAIL_STEP_DEG * DEG) : h_rad;
+            p = cycle_march(cy, th_prev * DEG, tg[j].th_deg * DEG, p, h, &at);
+        }
         th_prev = tg[j].th_deg;
         if (tg[j].idx >= 0) {
             p_pa[tg[j].idx] = p;
