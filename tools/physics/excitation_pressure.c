@@ -348,7 +348,7 @@ static int closed_cycle(const cd_engine *e, const cycle *cy, double h_rad, int n
     const cd_pressure *pr = &e->pressure;
     target *tg = malloc(((size_t)n + 3u) * sizeof *tg);
     double p, th_prev, th_heat_deg = 1e9, th_burnt_deg = -1e9, v_ivc = cycle_volume_m3(cy, -180.0 * DEG);
-    node at;
+    node at = {NAN, 0.0, 0.0}; /* no node yet */
     int i, j, nt = 0;
     if (tg == NULL) {
         return cd_err_set(err, e->path, 0, "", "out of memory");
@@ -376,9 +376,6 @@ static int closed_cycle(const cd_engine *e, const cycle *cy, double h_rad, int n
     qsort(tg, (size_t)nt, sizeof *tg, target_cmp);
     p = p_in;
     th_prev = -180.0;
-    at.th_rad = NAN; /* no node yet */
-    at.a = 0.0;
-    at.b = 0.0;
     for (j = 0; j < nt; ++j) {
         if (tg[j].th_deg <= th_heat_deg) {
             /* no heat released yet: the exact p V^n = p_in V_ivc^n */
