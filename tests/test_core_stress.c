@@ -114,8 +114,9 @@ static void check_criterion(cd_gen *g, int sec, double nominal, double scf, unsi
                   "alternating %.2f N m (nominal %.4f MPa), largest |T| x factor %.3f MPa\n",
                   SECTION, RPM, fire_mask, ref.mean_nm, ref.mean_nm * nominal * 1e-6, ref.alt_nm,
                   alt_pa * 1e-6, ref.abs_max_nm * nominal * scf * 1e-6);
-    /* the case is the one it is meant to be: a mean many times the vibration */
-    assert_true(ref.mean_nm > 3.0 * ref.alt_nm && ref.alt_nm > 10.0);
+    /* the case is the one it is meant to be: a mean over twice the vibration,
+     * so that a criterion on |T| or without the misfire's mean would flag at 1.03 x */
+    assert_true(ref.mean_nm > 2.0 * ref.alt_nm && ref.alt_nm > 10.0);
     for (ty = 0; ty < 3; ++ty) {
         stress_run above, below;
         /* the allowable above the alternating stress, far below the mean's */
@@ -160,6 +161,20 @@ static void test_alternating_misfire(void **state)
     free(e);
 }
 
+/* Two misfiring cylinders (3 and 6): the read's path for more than one,
+ * the mean through every misfiring cylinder's gain (misfire_means). */
+static void test_alternating_two_misfires(void **state)
+{
+    int conn;
+    cd_engine *e = one_section_engine(&conn);
+    cd_gen *g = sc_build_gen(e, -1.0, NULL);
+    const double d = e->conn[conn].diameter_m;
+    (void)state;
+    check_criterion(g, section_index(g), 16.0 / (CD_PI * d * d * d), e->conn[conn].stress_factor, 0x1bu);
+    free(g);
+    free(e);
+}
+
 /* The generator's side of the criterion: the static mean torque a section
  * carries per N m of a cylinder's mean, taken out at the load mass, is 1
  * for every cylinder ahead of the main shaft's sections after it, and 0
@@ -198,6 +213,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_alternating_criterion),
         cmocka_unit_test(test_alternating_misfire),
+        cmocka_unit_test(test_alternating_two_misfires),
         cmocka_unit_test(test_mean_gains),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
