@@ -90,6 +90,9 @@ if(CRANKDAMP_INSTALL)
           EXPORT crankdampTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   file(GLOB _cd_headers "${CMAKE_CURRENT_SOURCE_DIR}/core/*.h")
+  # the API's headers: the core's internal parts (core/*_impl.h, included
+  # once by crankdamp.c) are not installed
+  list(FILTER _cd_headers EXCLUDE REGEX "_impl\\.h$")
   install(FILES ${_cd_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/crankdamp)
   set(_cd_cmakedir ${CMAKE_INSTALL_LIBDIR}/cmake/crankdamp)
   install(EXPORT crankdampTargets NAMESPACE crankdamp:: DESTINATION ${_cd_cmakedir})

@@ -525,7 +525,9 @@ INCDIR     := $(PREFIX)/include/crankdamp
 LIBDIR     := $(PREFIX)/lib
 PCDIR      := $(LIBDIR)/pkgconfig
 MAN1DIR    := $(PREFIX)/share/man/man1
-CORE_HDR   := $(wildcard core/*.h)
+# the API's headers; the core's internal parts (core/*_impl.h, static
+# functions crankdamp.c includes once) are not installed
+CORE_HDR   := $(filter-out %_impl.h,$(wildcard core/*.h))
 HOST_LIBS  := $(foreach v,$(NUM_TYPES),$(BUILD)/lib/libcrankdamp_$(v).a)
 INSTALLED   = $(BINDIR)/crankdamp $(MAN1DIR)/crankdamp.1 \
               $(addprefix $(INCDIR)/,$(notdir $(CORE_HDR))) \
@@ -587,6 +589,9 @@ install-check: deps-check
 	  nsec=$$(grep -c '^\.SH COMMAND ' $$man1); \
 	  if [ "$$ncmd" != "$$nsec" ]; then echo "install-check: the manual has $$nsec command sections for $$ncmd commands"; exit 1; fi; \
 	  echo "install-check: crankdamp.1 has a section for each of the $$ncmd commands"; \
+	  impl=$$(cd $$root/usr/local/include/crankdamp && ls *_impl.h 2>/dev/null || true); \
+	  if [ -n "$$impl" ]; then echo "install-check: internal parts of the core installed: $$impl"; exit 1; fi; \
+	  echo "install-check: $$(ls $$root/usr/local/include/crankdamp | wc -l) headers of the API installed, no internal part (core/*_impl.h)"; \
 	  tests/install/readme_host.sh $$root $(IC)/readme; \
 	  $(MAKE) --no-print-directory uninstall DESTDIR=$$root PREFIX=/usr/local > /dev/null; \
 	  left=$$(find $$root -type f); \
@@ -635,6 +640,8 @@ cmake-check: deps-check deps-target all $(BUILD)/cortex-m/compare $(BUILD)/corte
 	run installed cmake -S . -B $$cmk/top; \
 	run installed cmake --build $$cmk/top -j $(JOBS); \
 	run installed cmake --install $$cmk/top --prefix $$cmk/prefix; \
+	impl=$$(cd $$cmk/prefix/include/crankdamp && ls *_impl.h 2>/dev/null || true); \
+	if [ -n "$$impl" ]; then echo "cmake-check: internal parts of the core installed: $$impl"; exit 1; fi; \
 	run installed cmake -S tests/cmake/installed -B $$cmk/installed -DCMAKE_PREFIX_PATH=$$cmk/prefix \
 	  -DCRANKDAMP_CLI=$$cli; \
 	run installed cmake --build $$cmk/installed; \

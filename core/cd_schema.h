@@ -4,7 +4,7 @@
  * Everything that knows the format reads it from here:
  *   core/cd_tables.h           the struct cd_tables and CD_Q_FIELDS
  *   core/cd_schema_check.h     the bounds and rules as cd_init's checks
- *                              (crankdamp.c, check_tables)
+ *                              (cd_check_impl.h, check_tables)
  *   tools/gen/gen_tables.h     the generator's field numbers and its q_*
  *   tools/gen/gen_fields.c     where each value comes from, the one scaler
  *                              to fixed point, the same bounds at generation

@@ -20,7 +20,7 @@
  * CD_TABLE_CRC_FEED(crc) expands to one statement per field in a function
  * that has the tables in `t`, a uint32_t crc, and the schema's T(f)
  * (cd_schema.h) and the feeders crc_u32, crc_u16, crc_u8, crc_real and
- * crc_name (crankdamp.c).
+ * crc_name (cd_check_impl.h).
  */
 #ifndef CD_SCHEMA_CRC_H
 #define CD_SCHEMA_CRC_H

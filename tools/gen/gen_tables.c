@@ -204,7 +204,7 @@ static int damper_tables(const cd_engine *e, cd_gen *g, double *c_lo, double *c_
     g->visc_interp_err_rel = oil_visc_table_max_interp_err(g->eta, a_pas, b_k, NULL);
     g->has_maxwell = e->oil.shear_modulus_pa > 0.0;
     for (i = 0; g->has_maxwell && i < CD_VISC_N_T; ++i) {
-        /* the share of a step the film's spring keeps (core/crankdamp.c,
+        /* the share of a step the film's spring keeps (core/cd_numtype_impl.h,
          * maxwell_torque): tau / (tau + step), tau = eta / G at the node */
         double tau = maxwell_tau_s(&e->oil, g->eta[i], oil_visc_table_temp_degc(i));
         g->maxwell_keep[i] = tau / (tau + g->ssm.step_s);
