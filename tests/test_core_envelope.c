@@ -3,7 +3,7 @@
  * fixed build against the double build, and a saturation flagged whenever
  * one happens.
  *
- *  - The heat flows.  The oil's heat balance (core/crankdamp.c,
+ *  - The heat flows.  The oil's heat balance (core/cd_damper_impl.h,
  *    heat_balance) sums the film's power, the convection to the air and
  *    the conduction to the crank nose in the power format; with the ring
  *    locked (viscosity x 1e6) or free (x 1e-30) the film's power is ~0, and
