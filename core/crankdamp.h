@@ -82,8 +82,8 @@
  * millisecond, 20 steps and one read:
  *                                                  step       read   per ms
  *   mps2-an386 M4F float (CD_FMA, kernels)      1260 .. 1280    1659    27184
- *   mps2-an385 M3 fixed (CD_CONST_Q, kernels)   2767 .. 2785    3511    59131
- *   micro:bit  M0 fixed (CD_CONST_Q)           23990 .. 24366  41908   526118
+ *   mps2-an385 M3 fixed (CD_CONST_Q, kernels)   2755 .. 2773    3471    58851
+ *   micro:bit  M0 fixed (CD_CONST_Q)           23976 .. 24300  41848   525870
  * (tables without health: the counters cost one test of a table flag a
  * step; with them, see "Health" below.)
  * Under QEMU -icount shift=0 an instruction takes 1 ns, so a 50 us step
