@@ -26,6 +26,10 @@ void sa_tokenize(sa_file *a)
             char *e = strstr(p + 2, "*/");
             assert_non_null(e);
             p = e + 2;
+        } else if (p[0] == '/' && p[1] == '/') {
+            while (*p != '\0' && *p != '\n') {
+                ++p;
+            }
         } else if (*p == '"') {
             char *e = strchr(p + 1, '"');
             assert_non_null(e);

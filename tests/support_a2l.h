@@ -28,7 +28,7 @@ typedef struct {
 void sa_load(sa_file *a, const char *path);
 
 /* Split a->text into tokens: "strings" (without their quotes), words;
- * comments skipped. */
+ * comments (C and C++ style) skipped. */
 void sa_tokenize(sa_file *a);
 
 /* Token i is s. */

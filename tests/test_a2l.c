@@ -22,59 +22,19 @@
 #include <string.h>
 #include <unistd.h>
 
-#define MAX_TOK 60000
 #define MAX_NAMES 256
 
-typedef struct {
-    char *text;           /* the file */
-    char *tok[MAX_TOK];   /* its tokens (strings without their quotes) */
-    int n;
-} a2l_file;
-
-/* Split into tokens: "strings", words; comments (C and C++ style) skipped. */
-static void tokenize(a2l_file *a)
-{
-    char *p = a->text;
-    a->n = 0;
-    while (*p != '\0' && a->n < MAX_TOK) {
-        if (p[0] == '/' && p[1] == '*') {
-            char *e = strstr(p + 2, "*/");
-            assert_non_null(e);
-            p = e + 2;
-        } else if (p[0] == '/' && p[1] == '/') {
-            while (*p != '\0' && *p != '\n') {
-                ++p;
-            }
-        } else if (*p == '"') {
-            char *e = strchr(p + 1, '"');
-            assert_non_null(e);
-            *e = '\0';
-            a->tok[a->n++] = p + 1;
-            p = e + 1;
-        } else if (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r') {
-            ++p;
-        } else {
-            a->tok[a->n++] = p;
-            while (*p != '\0' && *p != ' ' && *p != '\t' && *p != '\n' && *p != '\r') {
-                ++p;
-            }
-            if (*p != '\0') {
-                *p++ = '\0';
-            }
-        }
-    }
-    assert_true(a->n < MAX_TOK);
-}
+/* the file as tokens: the tests' reader (tests/support_a2l.c) */
+typedef sa_file a2l_file;
 
 static void load(a2l_file *a, const char *path)
 {
-    a->text = sc_read_file(path, NULL);
-    tokenize(a);
+    sa_load(a, path);
 }
 
 static int is(const a2l_file *a, int i, const char *s)
 {
-    return i < a->n && strcmp(a->tok[i], s) == 0;
+    return sa_is(a, i, s);
 }
 
 /* /begin X ... /end X nest properly and the file is one PROJECT. */
@@ -312,21 +272,6 @@ static void check_offsets(const a2l_file *a, const cd_gen *g, const char *dir, c
     printf("offsets: %d SYMBOL_LINK offsets agree with arm-none-eabi-gcc (%s)\n", n, defs);
 }
 
-/* Every name in the file an ASAP2 identifier (the reference's section
- * names hold '-'), at least one per MEASUREMENT. */
-static void check_identifiers(const char *path, int n_meas)
-{
-    sa_file *f = calloc(1, sizeof *f);
-    int n;
-    assert_non_null(f);
-    sa_load(f, path);
-    n = sa_check_identifiers(f);
-    printf("identifiers: %d block names valid\n", n);
-    assert_true(n > n_meas);
-    free(f->text);
-    free(f);
-}
-
 static void run_case(int fixed, int sized)
 {
     cd_gen *g = sc_reference_gen();
@@ -349,7 +294,8 @@ static void run_case(int fixed, int sized)
     load(a, path);
     check_blocks(a);
     n_meas = check_references(a);
-    check_identifiers(path, n_meas);
+    /* every name an ASAP2 identifier (the reference's section names hold '-') */
+    assert_true(sa_check_identifiers(a) > n_meas);
     n_conv = fixed ? check_conversions(a, g) : 0;
     snprintf(defs, sizeof defs, "-DCD_NUM=%s", fixed ? "CD_NUM_FIXED" : "CD_NUM_FLOAT");
     if (sized) {
