@@ -135,44 +135,38 @@ static void check_criterion(cd_gen *g, int sec, double nominal, double scf, unsi
     }
 }
 
-static void test_alternating_criterion(void **state)
+/* The criterion on the one-section engine at a fire mask. */
+static void criterion_at(unsigned fire_mask)
 {
     int conn;
     cd_engine *e = one_section_engine(&conn);
     cd_gen *g = sc_build_gen(e, -1.0, NULL);
     const double d = e->conn[conn].diameter_m;
-    (void)state;
-    check_criterion(g, section_index(g), 16.0 / (CD_PI * d * d * d), e->conn[conn].stress_factor, 0x3fu);
+    check_criterion(g, section_index(g), 16.0 / (CD_PI * d * d * d), e->conn[conn].stress_factor, fire_mask);
     free(g);
     free(e);
+}
+
+static void test_alternating_criterion(void **state)
+{
+    (void)state;
+    criterion_at(0x3fu);
 }
 
 /* The same with cylinder 6 misfiring: the section's mean is the firing
  * cylinders' and the motored one's (the misfire's path of the mean). */
 static void test_alternating_misfire(void **state)
 {
-    int conn;
-    cd_engine *e = one_section_engine(&conn);
-    cd_gen *g = sc_build_gen(e, -1.0, NULL);
-    const double d = e->conn[conn].diameter_m;
     (void)state;
-    check_criterion(g, section_index(g), 16.0 / (CD_PI * d * d * d), e->conn[conn].stress_factor, 0x1fu);
-    free(g);
-    free(e);
+    criterion_at(0x1fu);
 }
 
 /* Two misfiring cylinders (3 and 6): the read's path for more than one,
  * the mean through every misfiring cylinder's gain (misfire_means). */
 static void test_alternating_two_misfires(void **state)
 {
-    int conn;
-    cd_engine *e = one_section_engine(&conn);
-    cd_gen *g = sc_build_gen(e, -1.0, NULL);
-    const double d = e->conn[conn].diameter_m;
     (void)state;
-    check_criterion(g, section_index(g), 16.0 / (CD_PI * d * d * d), e->conn[conn].stress_factor, 0x1bu);
-    free(g);
-    free(e);
+    criterion_at(0x1bu);
 }
 
 /* The generator's side of the criterion: the static mean torque a section
