@@ -42,16 +42,6 @@
  * remaining life is practically unbounded) */
 #define CD_GEN_AGE_REMAINING_LIVES 64.0
 
-/* Largest q in [lo, hi] with v 2^q < 2^31 - 1 (v >= 0; 0: hi). */
-static int fit_q(double v, int lo, int hi)
-{
-    int q = hi;
-    while (q > lo && ldexp(v, q) >= 2147483647.0) {
-        --q;
-    }
-    return q;
-}
-
 /* the ageing rate relative to the reference temperature */
 static double age_rate(const cd_oil *o, double temp_degc)
 {
@@ -78,16 +68,6 @@ static void common_sum(int *q_a, int q_x, int *q_b, int q_u)
     int sum = *q_a + q_x < *q_b + q_u ? *q_a + q_x : *q_b + q_u;
     *q_a = sum - q_x;
     *q_b = sum - q_u;
-}
-
-static double max_abs(const double *v, int n)
-{
-    double m = 0.0;
-    int i;
-    for (i = 0; i < n; ++i) {
-        m = fmax(m, fabs(v[i]));
-    }
-    return m;
 }
 
 /* The nominal shear stress of section sec as rows over the model: spt k
@@ -168,14 +148,14 @@ static void neutral_fatigue(cd_gen *g)
 static void fatigue_formats(cd_gen *g)
 {
     const cd_ssm *s = &g->ssm;
-    g->q_fat = fit_q(max_abs(g->fat_rows, g->n_fat * s->n_state), CD_Q_MIN, CD_Q_MAX);
-    g->q_fat_h = fit_q(max_abs(g->fat_h, g->n_fat), CD_Q_MIN, CD_Q_MAX);
+    g->q_fat = gen_q_fit_in(gen_max_abs(g->fat_rows, g->n_fat * s->n_state), CD_Q_MIN, CD_Q_MAX);
+    g->q_fat_h = gen_q_fit_in(gen_max_abs(g->fat_h, g->n_fat), CD_Q_MIN, CD_Q_MAX);
     common_sum(&g->q_fat, g->q_state, &g->q_fat_h, g->q_input);
-    g->q_fat_d = fit_q(max_abs(g->fat_d, g->n_fat * s->n_in), CD_Q_MIN, CD_Q_MAX);
-    g->q_fat_inv = fit_q(g->fat_inv_limit, CD_Q_MIN, CD_Q_MAX);
-    g->q_fat_inv_u = fit_q(g->fat_inv_ultimate, CD_Q_MIN, CD_Q_MAX);
-    g->q_sn = fit_q(g->sn_inv_knee, CD_Q_MIN, CD_Q_MAX);
-    g->q_fat_rate = fit_q(g->fat_rate_per_h, CD_Q_MIN, CD_Q_MAX);
+    g->q_fat_d = gen_q_fit_in(gen_max_abs(g->fat_d, g->n_fat * s->n_in), CD_Q_MIN, CD_Q_MAX);
+    g->q_fat_inv = gen_q_fit_in(g->fat_inv_limit, CD_Q_MIN, CD_Q_MAX);
+    g->q_fat_inv_u = gen_q_fit_in(g->fat_inv_ultimate, CD_Q_MIN, CD_Q_MAX);
+    g->q_sn = gen_q_fit_in(g->sn_inv_knee, CD_Q_MIN, CD_Q_MAX);
+    g->q_fat_rate = gen_q_fit_in(g->fat_rate_per_h, CD_Q_MIN, CD_Q_MAX);
     g->q_damage = 29;      /* 0 .. 4 lives */
     g->q_damage_rate = 24; /* 0 .. 128 lives per hour */
 }
@@ -224,9 +204,9 @@ int gen_health_tables(const cd_engine *e, const cd_gen_options *opt, cd_gen *g, 
         return -1;
     }
     fatigue_formats(g);
-    g->q_age = fit_q(peak, CD_Q_AGE_MIN, CD_Q_AGE_MAX);
-    g->q_age_step = fit_q(1.0 / g->age_step_degc, CD_Q_MIN, CD_Q_MAX);
-    g->q_age_step_h = fit_q(g->age_step_h, CD_Q_MIN, CD_Q_MAX);
-    g->q_age_hours = fit_q(g->age_remaining_max_h, 0, CD_Q_SIGNAL_MAX);
+    g->q_age = gen_q_fit_in(peak, CD_Q_AGE_MIN, CD_Q_AGE_MAX);
+    g->q_age_step = gen_q_fit_in(1.0 / g->age_step_degc, CD_Q_MIN, CD_Q_MAX);
+    g->q_age_step_h = gen_q_fit_in(g->age_step_h, CD_Q_MIN, CD_Q_MAX);
+    g->q_age_hours = gen_q_fit_in(g->age_remaining_max_h, 0, CD_Q_SIGNAL_MAX);
     return 0;
 }

@@ -13,32 +13,42 @@
 
 /* ---- numbers -> fixed-point formats --------------------------------- */
 
-/* Largest number of fractional bits q with max_abs * 2^q < 2^31 - 1 (so
- * that every value of the array fits an int32, gen_fixed's rule), within
- * the range of any format, [CD_Q_MIN, CD_Q_MAX] (cd_schema.h). */
-static int q_fit(double max_abs)
+/* Largest number of fractional bits q in [lo, hi] with max_abs * 2^q <
+ * 2^31 - 1 (so that every value of the array fits an int32, gen_fixed's
+ * rule); hi for all zeros (or NaN). */
+int gen_q_fit_in(double max_abs, int lo, int hi)
 {
     double lq;
     int q;
     if (!(max_abs > 0.0)) {
-        return CD_Q_FRACTION; /* all zeros (or NaN): any format holds them */
+        return hi;
     }
     /* clamped in double, then converted: no undefined cast for a huge or
      * tiny max_abs, and inf gives the coarsest format (gen_check refuses
      * non-finite entries by name) */
     lq = floor(log2(2147483647.0 / max_abs));
-    lq = lq > (double)CD_Q_MAX ? (double)CD_Q_MAX : lq;
-    lq = lq < (double)CD_Q_MIN ? (double)CD_Q_MIN : lq;
+    lq = lq > (double)hi ? (double)hi : lq;
+    lq = lq < (double)lo ? (double)lo : lq;
     q = (int)lq;
     /* floor(log2()) can land one too high when max_abs is a power of two;
      * at most one step is needed, the bound keeps any other case finite */
-    while (q > CD_Q_MIN && ldexp(max_abs, q) >= 2147483647.0) {
+    while (q > lo && ldexp(max_abs, q) >= 2147483647.0) {
         --q;
     }
     return q;
 }
 
-static double max_abs(const double *v, int n)
+/* gen_q_fit_in within the range of any format, [CD_Q_MIN, CD_Q_MAX]
+ * (cd_schema.h); all zeros (or NaN): CD_Q_FRACTION, any format holds them. */
+static int q_fit(double max_abs)
+{
+    if (!(max_abs > 0.0)) {
+        return CD_Q_FRACTION;
+    }
+    return gen_q_fit_in(max_abs, CD_Q_MIN, CD_Q_MAX);
+}
+
+double gen_max_abs(const double *v, int n)
 {
     double m = 0.0;
     int i;
@@ -66,7 +76,7 @@ static double max_abs_2d(const double *v, int rows, int cols, int stride)
     double m = 0.0;
     int i;
     for (i = 0; i < rows; ++i) {
-        m = fmax(m, max_abs(v + i * stride, cols));
+        m = fmax(m, gen_max_abs(v + i * stride, cols));
     }
     return m;
 }
@@ -462,10 +472,10 @@ static void shaft_formats(cd_gen *g)
 {
     const cd_ssm *s = &g->ssm;
     g->q_time = q_fit(s->step_s);
-    g->q_pq = q_fit(max_abs(s->block_pq, 2 * s->n_block));
-    g->q_bd = q_fit(max_abs(g->bd_tab, s->n_state * s->n_in));
-    g->q_ca_h = q_fit(max_abs(g->ca_h, s->n_dof));
-    g->q_cs_h = q_fit(max_abs(g->cs_h, s->n_dof));
+    g->q_pq = q_fit(gen_max_abs(s->block_pq, 2 * s->n_block));
+    g->q_bd = q_fit(gen_max_abs(g->bd_tab, s->n_state * s->n_in));
+    g->q_ca_h = q_fit(gen_max_abs(g->ca_h, s->n_dof));
+    g->q_cs_h = q_fit(gen_max_abs(g->cs_h, s->n_dof));
     g->q_state = q_fit(CD_GEN_MARGIN);
     /* head-room over the steady worst case, and at least every cylinder
      * input's instantaneous bound (a measured trace's peak can exceed the
@@ -479,17 +489,17 @@ static void shaft_formats(cd_gen *g)
     common_sum(&g->q_pq, g->q_state, &g->q_bd, g->q_input);
     common_sum(&g->q_ca, g->q_state, &g->q_ca_h, g->q_input);
     common_sum(&g->q_cs, g->q_state, &g->q_cs_h, g->q_input);
-    g->q_da = q_fit(max_abs(s->da, s->n_dof * s->n_in));
-    g->q_ds = q_fit(max_abs(s->ds, s->n_dof * s->n_in));
+    g->q_da = q_fit(gen_max_abs(s->da, s->n_dof * s->n_in));
+    g->q_ds = q_fit(gen_max_abs(s->ds, s->n_dof * s->n_in));
     g->q_angle = q_fit(fmax(CD_GEN_MARGIN * g->worst_angle_rad, gen_ext_need(g, g->worst_angle_rad, GEN_EXT_ANGLE)));
     g->q_speed = q_signal(g, fmax(CD_GEN_MARGIN * g->worst_speed_rad_per_s,
                                   gen_ext_need(g, g->worst_speed_rad_per_s, GEN_EXT_SPEED)),
                           GEN_F_q_speed);
-    g->q_k = q_fit(max_abs(g->section_k, g->n_section));
+    g->q_k = q_fit(gen_max_abs(g->section_k, g->n_section));
     g->q_torque = q_fit(fmax(CD_GEN_MARGIN * g->worst_torque_nm, gen_ext_need(g, g->worst_torque_nm, GEN_EXT_TORQUE)));
-    g->q_stress_per_torque = q_fit(max_abs(g->stress_per_torque, g->n_section)); /* >= the nominal */
-    g->q_mean_gain = q_fit(fmax(max_abs(&g->mean_gain[0][0], CD_MAX_CONN * CD_MAX_CYL),
-                                max_abs(g->mean_gain_sum, g->n_section)));
+    g->q_stress_per_torque = q_fit(gen_max_abs(g->stress_per_torque, g->n_section)); /* >= the nominal */
+    g->q_mean_gain = q_fit(fmax(gen_max_abs(&g->mean_gain[0][0], CD_MAX_CONN * CD_MAX_CYL),
+                                gen_max_abs(g->mean_gain_sum, g->n_section)));
     /* the over-stress limit is held in the stresses' format: it must fit
      * as well as the stresses (a shaft without stress data has none) */
     g->q_stress = q_fit(fmax(fmax(CD_GEN_MARGIN * g->worst_stress_pa, g->stress_limit_pa),
@@ -502,25 +512,25 @@ static void shaft_formats(cd_gen *g)
 static void table_formats(cd_gen *g)
 {
     /* the core forms row 0 minus the friction in this format */
-    g->q_gas = q_fit(max_abs(&g->gas_torque[0][0], CD_GEN_GAS_ROWS * CD_GEN_ANGLE_N) +
-                     max_abs(g->friction_nm, CD_GEN_N_LOAD));
-    g->q_boost_slope = q_fit(max_abs(g->boost_slope_per_rpm, g->n_boost));
-    g->q_inertia_shape = q_fit(max_abs(g->inertia_shape, CD_GEN_ANGLE_N));
+    g->q_gas = q_fit(gen_max_abs(&g->gas_torque[0][0], CD_GEN_GAS_ROWS * CD_GEN_ANGLE_N) +
+                     gen_max_abs(g->friction_nm, CD_GEN_N_LOAD));
+    g->q_boost_slope = q_fit(gen_max_abs(g->boost_slope_per_rpm, g->n_boost));
+    g->q_inertia_shape = q_fit(gen_max_abs(g->inertia_shape, CD_GEN_ANGLE_N));
     g->q_rpm_to_phase = q_fit(g->rpm_to_phase);
     g->q_rpm = q_fit(g->speed_max_rpm);
     g->q_ring = q_fit(g->ring_step_per_inertia);
     g->q_visc_step = q_fit(1.0 / g->visc_step_degc);
     g->q_conv_step = q_fit(1.0 / g->conv_step_rpm);
-    g->q_gap = q_fit(max_abs(g->gap_radial_m, g->n_sma));
+    g->q_gap = q_fit(gen_max_abs(g->gap_radial_m, g->n_sma));
     g->q_rpm2 = q_fit(g->speed_max_rpm * g->speed_max_rpm);
     g->q_load = CD_Q_FRACTION;
-    g->q_eta = q_fit(max_abs(g->eta, g->n_visc));
+    g->q_eta = q_fit(gen_max_abs(g->eta, g->n_visc));
     /* the core adds the two parts in this format */
-    g->q_shear = q_fit(g->shear_axial_m3 + max_abs(g->shear_radial_m3, g->n_sma));
+    g->q_shear = q_fit(g->shear_axial_m3 + gen_max_abs(g->shear_radial_m3, g->n_sma));
     g->q_coef = q_signal(g, CD_GEN_MARGIN * g->worst_coef, GEN_F_q_coef);
     g->q_temp = q_fit(256.0); /* any temperature below 512 degC in magnitude */
     g->q_heat = q_fit(g->step_heat_k_per_w);
-    g->q_conv = q_fit(fmax(max_abs(g->conv_w_per_k, CD_GEN_N_CONV), g->engine_conductance_w_per_k));
+    g->q_conv = q_fit(fmax(gen_max_abs(g->conv_w_per_k, CD_GEN_N_CONV), g->engine_conductance_w_per_k));
     /* the heat balance sums the film's power and the two heat paths in
      * this format (core: heat_balance): at most the film's worst power plus
      * (hA + G) times the widest difference the temperature clamps allow,

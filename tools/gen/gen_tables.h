@@ -206,6 +206,14 @@ typedef struct {
 /* Every field, indexed by enum gen_field. */
 extern const gen_field_info gen_fields[GEN_N_FIELDS];
 
+/* Largest fractional bits q in [lo, hi] with max_abs 2^q < 2^31 - 1 (every
+ * value of an array of that largest magnitude fits an int32); hi for all
+ * zeros or NaN, lo for inf (gen_tables.c). */
+int gen_q_fit_in(double max_abs, int lo, int hi);
+
+/* The largest |v[i]| of v[0..n) (0 for n = 0). */
+double gen_max_abs(const double *v, int n);
+
 /* Entries of field f (1 for a scalar; a grouped matrix with its padding). */
 long gen_field_len(const cd_gen *g, int f);
 /* Values per line of an array in the generated source (0: all on one). */
